@@ -1,0 +1,37 @@
+"""sensor_msgs/msg: IMU and joint states."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from bibikit.msgs.geometry import Quaternion, Vector3
+from bibikit.msgs.std import Header
+
+
+@dataclass
+class Imu:
+    """Orientation (world→body quaternion), body-frame angular velocity (rad/s) and linear
+    acceleration (m/s², gravity included, as a real accelerometer reads it).
+
+    ``roll``, ``pitch`` and ``yaw`` (rad) are bibikit additions: the Euler angles of the
+    orientation, so transfer functions need no quaternion maths.
+    """
+
+    header: Header = field(default_factory=Header)
+    orientation: Quaternion = field(default_factory=Quaternion)
+    angular_velocity: Vector3 = field(default_factory=Vector3)
+    linear_acceleration: Vector3 = field(default_factory=Vector3)
+    roll: float = 0.0
+    pitch: float = 0.0
+    yaw: float = 0.0
+
+
+@dataclass
+class JointState:
+    """Joint names with positions (rad or m), velocities and efforts (N·m or N)."""
+
+    header: Header = field(default_factory=Header)
+    name: list[str] = field(default_factory=list)
+    position: list[float] = field(default_factory=list)
+    velocity: list[float] = field(default_factory=list)
+    effort: list[float] = field(default_factory=list)
