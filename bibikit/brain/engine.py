@@ -46,8 +46,12 @@ class Engine(ABC):
 
     @abstractmethod
     def set_spike_trains(self, name: str, trains: Sequence[np.ndarray]) -> None:
-        """Spike trains of input ``name`` for the next advance: one int64 array of absolute
-        step times per channel, each time in [step, step + steps of the next advance)."""
+        """Spike trains of input ``name`` for the next advance.
+
+        One int64 array of absolute step times per channel, sorted, each time ``k`` in
+        ``(step, step + steps of the next advance]``: like NEST's spike_generator, a spike at
+        ``k * resolution`` ms is emitted at that time (the end of step ``k``) and reaches its
+        targets ``delay`` ms later. Repeated times are spikes of multiplicity > 1."""
 
     @abstractmethod
     def set_currents(self, name: str, amplitudes: np.ndarray) -> None:
@@ -55,7 +59,15 @@ class Engine(ABC):
 
     @abstractmethod
     def advance(self, steps: int) -> None:
-        """Simulate ``steps`` steps of the resolution."""
+        """Simulate ``steps`` steps of the resolution.
+
+        ``steps`` must be a multiple of the network's smallest delay in steps
+        (:attr:`min_delay_steps`): spikes are exchanged at those boundaries, as in NEST."""
+
+    @property
+    @abstractmethod
+    def min_delay_steps(self) -> int:
+        """The communication interval: the smallest delay of the network, in steps."""
 
     @abstractmethod
     def spikes(self) -> Mapping[str, SpikeBatch]:

@@ -71,10 +71,20 @@ class ProjectionPlan:
 
 @dataclass(frozen=True)
 class VolumeTransmitterPlan:
-    """Collects the spikes of ``source`` (all its neurons) as the dopamine signal."""
+    """Collects the spikes of ``source`` (all its neurons) as the dopamine signal.
+
+    Args:
+        name: unique name, referenced by ``ProjectionPlan.volume_transmitter``.
+        source: population whose spikes are the dopamine signal.
+        delay: delay (ms) from a source spike to its arrival at the transmitter.
+        deliver_interval: dopamine is handed to the synapses every ``deliver_interval``
+            min-delay intervals (NEST's ``deliver_interval``).
+    """
 
     name: str
     source: str
+    delay: float = 1.0
+    deliver_interval: int = 1
 
 
 @dataclass(frozen=True)
@@ -97,11 +107,16 @@ class SpikeInputPlan:
 
 @dataclass(frozen=True)
 class CurrentInputPlan:
-    """A step current (pA) into each of the neurons ``post`` of ``target``, set every period."""
+    """A step current (pA) into each of the neurons ``post`` of ``target``, set every period.
+
+    As in NEST (one ``dc_generator`` per neuron, connected with ``delay`` ms), an amplitude set
+    at time t acts on the membrane from t + delay + one resolution step on.
+    """
 
     name: str
     target: str
     post: np.ndarray
+    delay: float = 1.0
 
 
 @dataclass(frozen=True)

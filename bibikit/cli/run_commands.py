@@ -1,3 +1,126 @@
-"""``bibikit run``, ``replay``, ``report`` and ``sweep``: commands that run experiments."""
+"""``bibikit run`` and ``replay``: commands that run experiments.
+
+Heavy modules (the runtime, pybullet, engines) are imported inside the commands so that the
+spec commands stay fast.
+"""
 
 from __future__ import annotations
+
+import json
+import sys
+from pathlib import Path
+from typing import Any
+
+import typer
+
+from bibikit.cli import app
+
+ENGINE_HELP = "Brain engine: numpy (built in) or nest (pip install 'bibikit[nest]')."
+
+
+def _progress_printer() -> Any:
+    """A progress callback for a terminal (simulated time, real-time factor, falls), or None
+    when stderr is not a terminal."""
+    if not sys.stderr.isatty():
+        return None
+    import time
+
+    started = time.perf_counter()
+    state = {"last": 0.0}
+
+    def show(experiment: Any) -> None:
+        now = time.perf_counter()
+        if now - state["last"] < 0.2 and not experiment.done:
+            return
+        state["last"] = now
+        sim = experiment.now_ns / 1e9
+        total = experiment.plan.duration_ns / 1e9
+        rtf = sim / (now - started) if now > started else 0.0
+        falls = experiment.counts.get("fall", 0)
+        print(
+            f"\r{sim:8.2f} / {total:.2f} s  {rtf:6.1f}x real time  falls {falls}",
+            end="\n" if experiment.done else "",
+            file=sys.stderr,
+            flush=True,
+        )
+
+    return show
+
+
+def execute(
+    path: Path,
+    *,
+    out: Path,
+    seed: int | None = None,
+    duration: float | None = None,
+    engine: str = "numpy",
+    overrides: list[str] | None = None,
+    threads: int = 1,
+    gui: bool = False,
+    progress: Any = None,
+) -> dict[str, Any]:
+    """Load, compile and run the spec at ``path``; return the run summary."""
+    from bibikit.runtime import Experiment, compile_spec
+    from bibikit.spec import load
+
+    spec = load(path, overrides=overrides or ())
+    plan = compile_spec(spec, seed=seed, duration_s=duration, entry=path)
+    experiment = Experiment(plan, out=out, engine=engine, threads=threads, gui=gui)
+    return experiment.run(progress)
+
+
+def _print_summary(summary: dict[str, Any], as_json: bool) -> None:
+    if as_json:
+        print(json.dumps(summary, sort_keys=True))
+        return
+    events = ", ".join(f"{kind} {count}" for kind, count in summary["events"].items()) or "none"
+    print(
+        f"{summary['status']}: {summary['sim_time_s']:.2f} s simulated in "
+        f"{summary['wall_s']:.2f} s ({summary['rtf']:.1f}x real time) on {summary['engine']}\n"
+        f"events: {events}\nrecording: {summary['recording']}\ndigest: {summary['digest']}"
+    )
+
+
+@app.command()
+def run(
+    path: Path = typer.Argument(..., help="The spec: an .exc, a .bibi or a YAML file."),
+    seed: int | None = typer.Option(None, help="Override the experiment seed."),
+    duration: float | None = typer.Option(None, help="Simulated seconds [experiment timeout]."),
+    out: Path | None = typer.Option(None, help="Recording to write [<spec name>.mcap]."),
+    engine: str = typer.Option("numpy", help=ENGINE_HELP),
+    set_: list[str] = typer.Option([], "--set", help="Override a spec field: dotted.key=VALUE."),
+    threads: int = typer.Option(1, min=1, help="Brain engine threads (NEST)."),
+    gui: bool = typer.Option(False, "--gui", help="Open pybullet's window."),
+    as_json: bool = typer.Option(False, "--json", help="Print the run summary as JSON."),
+) -> None:
+    """Run an experiment and record it to one MCAP file."""
+    target = out or Path(f"{path.stem}.mcap")
+    summary = execute(
+        path,
+        out=target,
+        seed=seed,
+        duration=duration,
+        engine=engine,
+        overrides=set_,
+        threads=threads,
+        gui=gui,
+        progress=_progress_printer(),
+    )
+    _print_summary(summary, as_json)
+
+
+@app.command()
+def replay(
+    recording: Path = typer.Argument(..., help="A recording made by bibikit run."),
+    as_json: bool = typer.Option(False, "--json", help="Print the result as JSON."),
+) -> None:
+    """Re-run a recording from its attachments alone and check that the digest matches."""
+    from bibikit.runtime.replay import replay as replay_recording
+
+    result = replay_recording(recording)
+    if as_json:
+        print(json.dumps(result, sort_keys=True))
+    else:
+        verdict = "match" if result["match"] else "MISMATCH"
+        print(f"{verdict}\nrecorded: {result['recorded']}\nreplayed: {result['replayed']}")
+    raise typer.Exit(0 if result["match"] else 1)

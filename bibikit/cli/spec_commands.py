@@ -1,3 +1,77 @@
-"""``bibikit validate``, ``convert`` and ``schema``: commands that read specs and run nothing."""
+"""``bibikit validate``, ``convert`` and ``schema``: commands that read specs and run nothing.
+
+Only ``bibikit.spec`` is imported (inside the commands), so these start fast.
+"""
 
 from __future__ import annotations
+
+import json
+import sys
+from pathlib import Path
+from typing import Annotated
+
+import typer
+
+from bibikit.cli import app
+
+
+@app.command()
+def validate(
+    path: Annotated[Path, typer.Argument(help="An .exc, a .bibi or a YAML spec.")],
+    format: Annotated[str, typer.Option("--format", help="Output: text or json.")] = "text",
+) -> None:
+    """Check a spec (and the files it references) without running anything.
+
+    Exit 0 when valid (warnings allowed), 1 when invalid, 2 on a usage error. (``sys.exit``:
+    the app runs with ``standalone_mode=False``, where a ``typer.Exit`` code is dropped.)
+    """
+    from bibikit.errors import UserError
+    from bibikit.spec import validate as run_checks
+
+    if format not in ("text", "json"):
+        raise UserError(f"unknown format '{format}'", hint="use text or json", exit_code=2)
+    diagnostics = run_checks(path)
+    errors = sum(d.severity == "error" for d in diagnostics)
+    if format == "json":
+        typer.echo(json.dumps([d.as_dict() for d in diagnostics], indent=2))
+    else:
+        for d in diagnostics:
+            typer.echo(d.render())
+        warnings = len(diagnostics) - errors
+        verdict = "invalid" if errors else "valid"
+        typer.echo(f"{path}: {verdict} ({errors} error(s), {warnings} warning(s))")
+    sys.exit(1 if errors else 0)
+
+
+@app.command()
+def convert(
+    path: Annotated[Path, typer.Argument(help="An .exc, a .bibi or a YAML spec.")],
+    to: Annotated[str, typer.Option("--to", help="Target spelling: yaml or xml.")],
+    out: Annotated[
+        Path | None, typer.Option("--out", help="Output folder [the spec's folder].")
+    ] = None,
+) -> None:
+    """Convert a spec between the NRP XML and the YAML spelling (lossless)."""
+    from bibikit.spec.convert import check_spelling
+    from bibikit.spec.convert import convert as run_convert
+
+    for written in run_convert(path, check_spelling(to), out):
+        typer.echo(str(written))
+
+
+@app.command()
+def schema(
+    out: Annotated[Path | None, typer.Option("--out", help="Output folder [schemas/].")] = None,
+    check: Annotated[bool, typer.Option("--check", help="Only check it is up to date.")] = False,
+) -> None:
+    """Write (or check) the JSON Schema of the YAML spelling."""
+    from bibikit.spec.schema import SCHEMA_FILE, default_dir, is_current, write_schema
+
+    folder = out if out is not None else default_dir()
+    if check:
+        if is_current(folder):
+            typer.echo(f"{folder / SCHEMA_FILE}: up to date")
+            sys.exit(0)
+        typer.echo(f"{folder / SCHEMA_FILE}: stale; run 'bibikit schema'", err=True)
+        sys.exit(1)
+    typer.echo(str(write_schema(folder)))

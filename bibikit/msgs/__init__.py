@@ -12,11 +12,12 @@ from dataclasses import asdict, fields, is_dataclass
 from types import SimpleNamespace
 from typing import Any
 
-from bibikit.msgs import geometry, sensor, std
+from bibikit.msgs import cle, geometry, sensor, std
 
 geometry_msgs = SimpleNamespace(msg=geometry)
 sensor_msgs = SimpleNamespace(msg=sensor)
 std_msgs = SimpleNamespace(msg=std)
+cle_ros_msgs = SimpleNamespace(msg=cle)
 
 
 def to_dict(message: Any) -> dict[str, Any]:

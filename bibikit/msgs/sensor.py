@@ -1,4 +1,4 @@
-"""sensor_msgs/msg: IMU and joint states."""
+"""sensor_msgs/msg: IMU, joint states and camera images."""
 
 from __future__ import annotations
 
@@ -35,3 +35,16 @@ class JointState:
     position: list[float] = field(default_factory=list)
     velocity: list[float] = field(default_factory=list)
     effort: list[float] = field(default_factory=list)
+
+
+@dataclass
+class Image:
+    """A camera image (``data``: row-major bytes in ``encoding``, e.g. ``rgb8``)."""
+
+    header: Header = field(default_factory=Header)
+    height: int = 0
+    width: int = 0
+    encoding: str = "rgb8"
+    is_bigendian: int = 0
+    step: int = 0
+    data: bytes = b""

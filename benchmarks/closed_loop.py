@@ -1,0 +1,97 @@
+"""Closed-loop speed: the self-balancing experiment's real-time factor on each engine, against
+the same pybullet stepping alone, measured in the same run.
+
+    python benchmarks/closed_loop.py [--duration 60] [--json]
+
+``physics_only_s`` replays the numpy run's recorded speed commands into a fresh world built
+from the same plan (same robot, same physics steps, sensors read and falls checked every
+period) with nothing else running; ``overhead_ratio = total_s / physics_only_s`` is what the brain,
+transfer functions and recording cost on top of physics. Last line with ``--json``:
+``{"rtf_numpy": …, "rtf_nest": …, "total_s": …, "physics_only_s": …, "overhead_ratio": …}``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import tempfile
+import time
+from pathlib import Path
+
+from bibikit.msgs.geometry import Twist, Vector3
+from bibikit.record import read_messages
+from bibikit.runtime import Experiment, compile_spec
+from bibikit.spec import load
+from bibikit.world import World
+
+SPEC = Path(__file__).resolve().parents[1] / "specs" / "self_balancing" / "self_balancing.exc"
+
+
+def timed_run(plan, engine: str, out: Path) -> float:
+    """Wall seconds of one recorded closed-loop run (building excluded)."""
+    experiment = Experiment(plan, out=out, engine=engine)
+    started = time.perf_counter()
+    experiment.run()
+    return time.perf_counter() - started
+
+
+def physics_only(plan, recording: Path) -> float:
+    """Wall seconds of the world alone (sensors, commands, physics, fall checks), fed the
+    recorded speed commands open-loop."""
+    commands = {
+        log_time: message["linear"]["x"]
+        for topic, log_time, message in read_messages(recording)
+        if topic == "/robot/cmd_vel"
+    }
+    world = World(plan.world, seed=plan.seed)
+    topic = plan.world.diff_drives[0].topic
+    period = plan.period_ns
+    started = time.perf_counter()
+    now = 0
+    command = Twist()
+    while now < plan.duration_ns:
+        world.sensor_messages()
+        world.apply(topic, command)
+        world.advance(period)
+        now += period
+        command = Twist(linear=Vector3(x=commands.get(now, 0.0)))
+        world.check_events(now)
+    elapsed = time.perf_counter() - started
+    world.close()
+    return elapsed
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--duration", type=float, default=60.0, help="simulated seconds")
+    parser.add_argument("--json", action="store_true", help="print the JSON summary last")
+    parser.add_argument("--no-nest", action="store_true", help="skip the NEST engine")
+    args = parser.parse_args()
+    spec = load(SPEC)
+    plan = compile_spec(spec, duration_s=args.duration, entry=SPEC)
+    sim_s = plan.duration_ns / 1e9
+    with tempfile.TemporaryDirectory() as tmp:
+        numpy_out = Path(tmp) / "numpy.mcap"
+        total = timed_run(plan, "numpy", numpy_out)
+        physics = physics_only(plan, numpy_out)
+        nest_s = None if args.no_nest else timed_run(plan, "nest", Path(tmp) / "nest.mcap")
+    result = {
+        "sim_time_s": sim_s,
+        "rtf_numpy": sim_s / total,
+        "rtf_nest": sim_s / nest_s if nest_s else None,
+        "total_s": total,
+        "physics_only_s": physics,
+        "overhead_ratio": total / physics,
+    }
+    print(
+        f"{sim_s:.0f} s simulated: numpy {result['rtf_numpy']:.1f}x real time"
+        + (f", nest {result['rtf_nest']:.1f}x" if nest_s else "")
+        + f"; physics alone {physics:.2f} s of {total:.2f} s (overhead ratio "
+        f"{result['overhead_ratio']:.2f})"
+    )
+    if args.json:
+        print(json.dumps(result, sort_keys=True))
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,85 @@
+"""How long ``bibikit validate`` takes for a whole process (start-up, imports, checks).
+
+The budget is 0.3 s per spec: validation runs in editors and CI on every save. Also lists
+which heavy modules the process imported (none of pybullet, nest, numba, mcap or the runtime
+may be). Usage: ``python benchmarks/validate.py [SPEC ...] [--repeat N] [--json]``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import statistics
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+REPO = Path(__file__).resolve().parents[1]
+DEFAULT_SPECS = [
+    REPO / "tests" / "spec" / "data" / "balancer" / "balancer.yaml",
+    REPO.parent / "shared" / "nrp" / "experiments" / "manipulation_RL" / "ExDManipulationRL.exc",
+]
+FORBIDDEN = ("pybullet", "nest", "numba", "mcap", "bibikit.runtime", "bibikit.world")
+BUDGET_S = 0.3
+_RUN = "import sys; sys.argv = ['bibikit', 'validate', sys.argv[1]]; from bibikit.cli import main; main()"
+_MODULES = (
+    "import sys, runpy; sys.argv = ['bibikit', 'validate', sys.argv[1]]\n"
+    "from bibikit.cli import main\n"
+    "try:\n    main()\nexcept SystemExit:\n    pass\n"
+    "print('MODULES', ' '.join(sorted(sys.modules)))\n"
+)
+
+
+def time_once(spec: Path) -> float:
+    """Wall seconds of one ``bibikit validate spec`` process."""
+    started = time.perf_counter()
+    done = subprocess.run([sys.executable, "-c", _RUN, str(spec)], capture_output=True, check=False)
+    elapsed = time.perf_counter() - started
+    if done.returncode not in (0, 1):
+        raise SystemExit(f"validate failed on {spec}: {done.stderr.decode()}")
+    return elapsed
+
+
+def heavy_modules(spec: Path) -> list[str]:
+    """Forbidden modules a validate process imports."""
+    done = subprocess.run(
+        [sys.executable, "-c", _MODULES, str(spec)], capture_output=True, check=False
+    )
+    line = next(x for x in done.stdout.decode().splitlines() if x.startswith("MODULES"))
+    modules = line.split()[1:]
+    return sorted(m for m in modules if m.split(".")[0] in FORBIDDEN or m.startswith(FORBIDDEN))
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("specs", nargs="*", type=Path)
+    parser.add_argument("--repeat", type=int, default=7)
+    parser.add_argument("--json", action="store_true")
+    args = parser.parse_args()
+    specs = [p for p in (args.specs or DEFAULT_SPECS) if p.exists()]
+    baseline = statistics.median(_time_python() for _ in range(args.repeat))
+    result: dict[str, object] = {"python_startup_s": round(baseline, 4), "budget_s": BUDGET_S}
+    per_spec = {}
+    for spec in specs:
+        times = [time_once(spec) for _ in range(args.repeat)]
+        per_spec[spec.name] = {
+            "median_s": round(statistics.median(times), 4),
+            "min_s": round(min(times), 4),
+            "heavy_modules": heavy_modules(spec),
+        }
+        if not args.json:
+            print(f"{spec.name}: median {statistics.median(times):.3f} s, min {min(times):.3f} s")
+    result["specs"] = per_spec
+    result["within_budget"] = all(v["median_s"] <= BUDGET_S for v in per_spec.values())
+    print(json.dumps(result))
+
+
+def _time_python() -> float:
+    started = time.perf_counter()
+    subprocess.run([sys.executable, "-c", "pass"], capture_output=True, check=False)
+    return time.perf_counter() - started
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,413 @@
+"""The built-in engine's time-stepping kernel, written once for two executors.
+
+This module is plain Python over numpy arrays: interpreted, it is the reference path. Loaded a
+second time by :mod:`bibikit.brain.fast` with numba's ``njit`` injected as ``_JIT_DECORATOR``,
+the same source becomes the compiled fast path, so the two cannot drift apart (tests check that
+they give identical results).
+
+The order of operations is NEST 3.10's, because that is what makes the engines agree:
+neurons are updated step by step (``iaf_psc_alpha``: propagate V with the old currents, then
+the currents, then add the spikes arriving in this step, then threshold, then read the
+injected current for the next step); a spike emitted during step s has the stamp s + 1 (it is
+reported at (s + 1)·h) and is read by its target in step stamp + delay - 1. Spikes are handed
+to synapses once per min-delay interval ("slice"), after the volume transmitters of that slice
+delivered dopamine, exactly as NEST delivers events at the start of the next slice; plastic
+synapses update in NEST's event-driven way (Morrison et al. 2008; Potjans et al. 2010).
+Times in ms are computed as NEST computes them (tics · ms per tic).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+_jit = globals().get("_JIT_DECORATOR")
+
+
+def _compiled(function):  # type: ignore[no-untyped-def]
+    """Compile ``function`` when loaded as the fast path; leave it as is otherwise."""
+    return _jit(function) if _jit is not None else function
+
+
+@_compiled
+def _archive(i, stamp, mult, tps, kminus, last_spk, tmi, hist_t, hist_k, hist_c, hist_n,
+             hist_end):  # type: ignore[no-untyped-def]
+    """Record a post spike for STDP: update the K- trace and append to the history ring."""
+    t_ms = (stamp * tps) * 0.001
+    for _ in range(mult):
+        kminus[i] = kminus[i] * math.exp((last_spk[i] - t_ms) * tmi[i]) + 1.0
+        last_spk[i] = t_ms
+    cap = hist_t.shape[1]
+    pos = hist_end[i]
+    hist_t[i, pos] = stamp
+    hist_k[i, pos] = kminus[i]
+    hist_c[i, pos] = mult
+    hist_end[i] = pos + 1 if pos + 1 < cap else 0
+    if hist_n[i] < cap:
+        hist_n[i] += 1
+
+
+@_compiled
+def _ring_index(i, q, hist_n, hist_end, cap):  # type: ignore[no-untyped-def]
+    """Where the q-th oldest history entry of neuron i is stored."""
+    idx = hist_end[i] - hist_n[i] + q
+    return idx + cap if idx < 0 else idx
+
+
+@_compiled
+def _window_start(i, after, hist_t, hist_n, hist_end):  # type: ignore[no-untyped-def]
+    """The rank (0 = oldest) of neuron i's first history entry later than step ``after``,
+    found from the newest end because the windows asked for are short."""
+    cap = hist_t.shape[1]
+    q = hist_n[i]
+    while q > 0 and hist_t[i, _ring_index(i, q - 1, hist_n, hist_end, cap)] > after:
+        q -= 1
+    return q
+
+
+@_compiled
+def _k_value(i, before, t_ms, tps, tmi, hist_t, hist_k, hist_n, hist_end):  # type: ignore[no-untyped-def]
+    """The K- trace of neuron i at ``t_ms`` from its last spike strictly before step ``before``."""
+    cap = hist_t.shape[1]
+    for q in range(hist_n[i] - 1, -1, -1):
+        idx = _ring_index(i, q, hist_n, hist_end, cap)
+        if hist_t[i, idx] < before:
+            return hist_k[i, idx] * math.exp(((hist_t[i, idx] * tps) * 0.001 - t_ms) * tmi[i])
+    return 0.0
+
+
+@_compiled
+def _da_weight(j, c0, n0, minus_dt, spar, r, c_w):  # type: ignore[no-untyped-def]
+    """Integrate dw/dt = c (n - b) exactly over ``-minus_dt`` ms, then clip to [Wmin, Wmax]."""
+    tau_c, tau_n, b = spar[r, 3], spar[r, 4], spar[r, 5]
+    taus = (tau_c + tau_n) / (tau_c * tau_n)
+    w = c_w[j] - c0 * (n0 / taus * math.expm1(taus * minus_dt) - b * tau_c * math.expm1(
+        minus_dt / tau_c))
+    if w < spar[r, 6]:
+        w = spar[r, 6]
+    if w > spar[r, 7]:
+        w = spar[r, 7]
+    c_w[j] = w
+
+
+@_compiled
+def _process_dopa(j, v, t0, t1_step, t1, spar, r, c_w, cel, nda, didx, dopa_s, dopa_t, dopa_m,
+                  dopa_n):  # type: ignore[no-untyped-def]
+    """Advance synapse j's weight, eligibility c and dopamine n from t0 to t1 (ms), piecewise
+    between the dopamine spikes of volume transmitter v (NEST's process_dopa_spikes_)."""
+    tau_c, tau_n = spar[r, 3], spar[r, 4]
+    idx = didx[j]
+    if dopa_n[v] > idx + 1 and dopa_s[v, idx + 1] <= t1_step:
+        n0 = nda[j] * math.exp((dopa_t[v, idx] - t0) / tau_n)
+        _da_weight(j, cel[j], n0, t0 - dopa_t[v, idx + 1], spar, r, c_w)
+        minus = dopa_t[v, idx] - dopa_t[v, idx + 1]
+        idx += 1
+        nda[j] = nda[j] * math.exp(minus / tau_n) + dopa_m[v, idx] / tau_n
+        while dopa_n[v] > idx + 1 and dopa_s[v, idx + 1] <= t1_step:
+            cd = cel[j] * math.exp((t0 - dopa_t[v, idx]) / tau_c)
+            _da_weight(j, cd, nda[j], dopa_t[v, idx] - dopa_t[v, idx + 1], spar, r, c_w)
+            minus = dopa_t[v, idx] - dopa_t[v, idx + 1]
+            idx += 1
+            nda[j] = nda[j] * math.exp(minus / tau_n) + dopa_m[v, idx] / tau_n
+        cd = cel[j] * math.exp((t0 - dopa_t[v, idx]) / tau_c)
+        _da_weight(j, cd, nda[j], dopa_t[v, idx] - t1, spar, r, c_w)
+    else:
+        n0 = nda[j] * math.exp((dopa_t[v, idx] - t0) / tau_n)
+        _da_weight(j, cel[j], n0, t0 - t1, spar, r, c_w)
+    cel[j] = cel[j] * math.exp((t0 - t1) / tau_c)
+    didx[j] = idx
+
+
+@_compiled
+def _da_update(j, v, t_end, is_send, tps, c_post, c_d, c_w, spar, r, kplus, cel, nda, tlast,
+               tlast_step, didx, dopa_s, dopa_t, dopa_m, dopa_n, tmi, hist_t, hist_k, hist_c,
+               hist_n, hist_end):  # type: ignore[no-untyped-def]
+    """A stdp_dopamine_synapse at a presynaptic spike (``is_send``) or at a volume-transmitter
+    delivery, at step ``t_end``: NEST's send() / trigger_update_weight()."""
+    tgt = c_post[j]
+    d = c_d[j]
+    dms = (d * tps) * 0.001
+    t_end_ms = (t_end * tps) * 0.001
+    t_last = tlast[j]
+    lo = tlast_step[j] - d
+    hi = t_end - d
+    cap = hist_t.shape[1]
+    t0 = t_last
+    first = _window_start(tgt, lo, hist_t, hist_n, hist_end)
+    for q in range(first, hist_n[tgt]):
+        idx = _ring_index(tgt, q, hist_n, hist_end, cap)
+        te = hist_t[tgt, idx]
+        if te > hi:
+            break
+        t1 = (te * tps) * 0.001 + dms
+        for _ in range(hist_c[tgt, idx]):
+            _process_dopa(j, v, t0, te + d, t1, spar, r, c_w, cel, nda, didx, dopa_s, dopa_t, dopa_m,
+                          dopa_n)
+            t0 = t1
+            cel[j] += spar[r, 0] * (kplus[j] * math.exp((t_last - t0) / spar[r, 2]))
+    _process_dopa(j, v, t0, t_end, t_end_ms, spar, r, c_w, cel, nda, didx, dopa_s, dopa_t, dopa_m,
+                  dopa_n)
+    if is_send:
+        cel[j] -= spar[r, 1] * _k_value(tgt, hi, t_end_ms - dms, tps, tmi, hist_t, hist_k, hist_n,
+                                  hist_end)
+        kplus[j] = kplus[j] * math.exp((t_last - t_end_ms) / spar[r, 2]) + 1.0
+    else:
+        nda[j] = nda[j] * math.exp((dopa_t[v, didx[j]] - t_end_ms) / spar[r, 4])
+        kplus[j] = kplus[j] * math.exp((t_last - t_end_ms) / spar[r, 2])
+        didx[j] = 0
+    tlast[j] = t_end_ms
+    tlast_step[j] = t_end
+
+
+@_compiled
+def _stdp_facilitate(j, upto, tps, c_post, c_d, c_w, spar, r, kplus, tlast, fac, hist_t, hist_c,
+                     hist_n, hist_end):  # type: ignore[no-untyped-def]
+    """Potentiate stdp_synapse j for the post spikes reaching it in (fac, upto] (steps).
+
+    NEST does this lazily at the next presynaptic spike; doing it at every slice end with the
+    same trace values and in the same order gives the same numbers with a bounded history."""
+    tgt = c_post[j]
+    d = c_d[j]
+    dms = (d * tps) * 0.001
+    lam, mu_plus, wmax = spar[r, 1], spar[r, 3], spar[r, 5]
+    cap = hist_t.shape[1]
+    first = _window_start(tgt, fac[j] - d, hist_t, hist_n, hist_end)
+    for q in range(first, hist_n[tgt]):
+        idx = _ring_index(tgt, q, hist_n, hist_end, cap)
+        te = hist_t[tgt, idx]
+        if te + d > upto:
+            break
+        minus_dt = tlast[j] - ((te * tps) * 0.001 + dms)
+        for _ in range(hist_c[tgt, idx]):
+            k = kplus[j] * math.exp(minus_dt / spar[r, 0])
+            norm = c_w[j] / wmax + lam * (1.0 - c_w[j] / wmax) ** mu_plus * k
+            c_w[j] = norm * wmax if norm < 1.0 else wmax
+    fac[j] = upto
+
+
+@_compiled
+def _stdp_send(j, t_s, tps, c_post, c_d, c_w, spar, r, kplus, tlast, fac, tmi, hist_t, hist_k,
+               hist_c, hist_n, hist_end):  # type: ignore[no-untyped-def]
+    """stdp_synapse j at a presynaptic spike with stamp ``t_s``: potentiate, depress, update
+    the presynaptic trace (NEST's all-to-all stdp_synapse::send)."""
+    _stdp_facilitate(j, t_s, tps, c_post, c_d, c_w, spar, r, kplus, tlast, fac, hist_t, hist_c,
+                     hist_n, hist_end)
+    d = c_d[j]
+    ts_ms = (t_s * tps) * 0.001
+    k_minus = _k_value(c_post[j], t_s - d, ts_ms - (d * tps) * 0.001, tps, tmi, hist_t, hist_k,
+                       hist_n, hist_end)
+    wmax = spar[r, 5]
+    norm = c_w[j] / wmax - spar[r, 2] * spar[r, 1] * (c_w[j] / wmax) ** spar[r, 4] * k_minus
+    c_w[j] = norm * wmax if norm > 0.0 else 0.0
+    kplus[j] = kplus[j] * math.exp((tlast[j] - ts_ms) / spar[r, 0]) + 1.0
+    tlast[j] = ts_ms
+
+
+@_compiled
+def _cond_deriv(v, dge, ge, dgi, gi, refractory, par, i, i_stim):  # type: ignore[no-untyped-def]
+    """Right-hand side of iaf_cond_alpha (NEST's iaf_cond_alpha_dynamics)."""
+    vv = par[i, 2] if refractory else min(v, par[i, 1])
+    if refractory:
+        fv = 0.0
+    else:
+        fv = (-par[i, 5] * (vv - par[i, 3]) - ge * (vv - par[i, 6]) - gi * (vv - par[i, 7]) + i_stim + par[i, 0]
+              ) / par[i, 4]
+    return fv, -dge / par[i, 8], dge - ge / par[i, 8], -dgi / par[i, 9], dgi - gi / par[i, 9]
+
+
+@_compiled
+def run(n0, steps, m, h, tps, nsub, model, par, vm, refr, x1, dx1, x2, dx2, y0, bex, binh,
+        bcur, src_ptr, c_post, c_w, c_d, c_kind, c_set, c_rport, c_vt, spar, kplus, cel, nda, tlast,
+        tlast_step, didx, fac, has_hist, kminus, last_spk, tmi, hist_t, hist_k, hist_c, hist_n,
+        hist_end, rev_ptr, rev_conn, vt_ptr, vt_conn, vt_di, vt_buf, dopa_s, dopa_t, dopa_m,
+        dopa_n, in_src, in_stamp, dc_tgt, dc_delay, dc_amp, out_node, out_stamp,
+        out_mult):  # type: ignore[no-untyped-def]
+    """Advance the network ``steps`` steps from step ``n0``; return the number of spikes
+    written to ``out_*`` (neuron, stamp, multiplicity). ``steps`` and ``n0`` are multiples of
+    the min delay ``m``; ``in_*`` are the input spikes of this advance sorted by stamp."""
+    n = model.shape[0]
+    ring = bex.shape[1]
+    n_out = 0
+    slice_first = 0
+    in_pos = 0
+    max_d = 0
+    for j in range(c_d.shape[0]):
+        if c_d[j] > max_d:
+            max_d = c_d[j]
+    hsub = h / nsub
+    for s in range(n0, n0 + steps):
+        slot = s % ring
+        for i in range(n):
+            ex = bex[i, slot]
+            inh = binh[i, slot]
+            cur = bcur[i, slot]
+            bex[i, slot] = 0.0
+            binh[i, slot] = 0.0
+            bcur[i, slot] = 0.0
+            mc = model[i]
+            mult = 0
+            if mc == 0:
+                if refr[i] == 0:
+                    v = (par[i, 4] * (y0[i] + par[i, 0]) + par[i, 5] * dx1[i] + par[i, 6] * x1[i]
+                         + par[i, 7] * dx2[i] + par[i, 8] * x2[i] + par[i, 9] * vm[i] + vm[i])
+                    vm[i] = par[i, 3] if v < par[i, 3] else v
+                else:
+                    refr[i] -= 1
+                x1[i] = par[i, 12] * dx1[i] + par[i, 10] * x1[i]
+                dx1[i] *= par[i, 10]
+                dx1[i] += par[i, 14] * ex
+                x2[i] = par[i, 13] * dx2[i] + par[i, 11] * x2[i]
+                dx2[i] *= par[i, 11]
+                dx2[i] += par[i, 15] * inh
+                if vm[i] >= par[i, 1]:
+                    refr[i] = int(par[i, 16])
+                    vm[i] = par[i, 2]
+                    mult = 1
+                y0[i] = cur
+            elif mc == 1:
+                if refr[i] == 0:
+                    vm[i] = vm[i] * par[i, 9] + x1[i] * par[i, 5] + x2[i] * par[i, 7] + (par[i, 0] + y0[i]) * par[i, 4]
+                else:
+                    refr[i] -= 1
+                x1[i] *= par[i, 10]
+                x2[i] *= par[i, 11]
+                x1[i] += ex
+                x2[i] += inh
+                if vm[i] >= par[i, 1]:
+                    refr[i] = int(par[i, 16])
+                    vm[i] = par[i, 2]
+                    mult = 1
+                y0[i] = cur
+            elif mc == 2:
+                refractory = refr[i] > 0
+                v, a1, b1, a2, b2 = vm[i], dx1[i], x1[i], dx2[i], x2[i]
+                for _ in range(nsub):
+                    k1 = _cond_deriv(v, a1, b1, a2, b2, refractory, par, i, y0[i])
+                    k2 = _cond_deriv(v + 0.5 * hsub * k1[0], a1 + 0.5 * hsub * k1[1],
+                                     b1 + 0.5 * hsub * k1[2], a2 + 0.5 * hsub * k1[3],
+                                     b2 + 0.5 * hsub * k1[4], refractory, par, i, y0[i])
+                    k3 = _cond_deriv(v + 0.5 * hsub * k2[0], a1 + 0.5 * hsub * k2[1],
+                                     b1 + 0.5 * hsub * k2[2], a2 + 0.5 * hsub * k2[3],
+                                     b2 + 0.5 * hsub * k2[4], refractory, par, i, y0[i])
+                    k4 = _cond_deriv(v + hsub * k3[0], a1 + hsub * k3[1], b1 + hsub * k3[2],
+                                     a2 + hsub * k3[3], b2 + hsub * k3[4], refractory, par, i, y0[i])
+                    v += hsub / 6.0 * (k1[0] + 2.0 * k2[0] + 2.0 * k3[0] + k4[0])
+                    a1 += hsub / 6.0 * (k1[1] + 2.0 * k2[1] + 2.0 * k3[1] + k4[1])
+                    b1 += hsub / 6.0 * (k1[2] + 2.0 * k2[2] + 2.0 * k3[2] + k4[2])
+                    a2 += hsub / 6.0 * (k1[3] + 2.0 * k2[3] + 2.0 * k3[3] + k4[3])
+                    b2 += hsub / 6.0 * (k1[4] + 2.0 * k2[4] + 2.0 * k3[4] + k4[4])
+                if refractory:
+                    refr[i] -= 1
+                    v = par[i, 2]
+                elif v >= par[i, 1]:
+                    refr[i] = int(par[i, 16])
+                    v = par[i, 2]
+                    mult = 1
+                vm[i], dx1[i], x1[i], dx2[i], x2[i] = v, a1, b1, a2, b2
+                dx1[i] += ex * par[i, 14]
+                dx2[i] += inh * par[i, 15]
+                y0[i] = cur
+            else:
+                mult = int(ex)
+            if mult > 0:
+                out_node[n_out] = i
+                out_stamp[n_out] = s + 1
+                out_mult[n_out] = mult
+                n_out += 1
+                if has_hist[i]:
+                    _archive(i, s + 1, mult, tps, kminus, last_spk, tmi, hist_t, hist_k, hist_c,
+                             hist_n, hist_end)
+        for q in range(dc_tgt.shape[0]):
+            bcur[dc_tgt[q], (s + dc_delay[q]) % ring] += dc_amp[q]
+        t_end = s + 1
+        if t_end % m != 0:
+            continue
+        t_end_ms = (t_end * tps) * 0.001
+        # volume transmitters: collect this slice's dopamine, deliver it when due
+        for v in range(vt_di.shape[0]):
+            for q in range(t_end - m, t_end):
+                count = vt_buf[v, q % ring]
+                if count > 0.0:
+                    k = dopa_n[v]
+                    dopa_s[v, k] = q + 1
+                    dopa_t[v, k] = ((q + 1) * tps) * 0.001
+                    dopa_m[v, k] = count
+                    dopa_n[v] = k + 1
+                    vt_buf[v, q % ring] = 0.0
+            if t_end % (vt_di[v] * m) == 0:
+                for q in range(vt_ptr[v], vt_ptr[v + 1]):
+                    j = vt_conn[q]
+                    _da_update(j, v, t_end, False, tps, c_post, c_d, c_w, spar, c_set[j], kplus,
+                               cel, nda, tlast, tlast_step, didx, dopa_s, dopa_t, dopa_m,
+                               dopa_n, tmi, hist_t, hist_k, hist_c, hist_n, hist_end)
+                dopa_s[v, 0] = t_end
+                dopa_t[v, 0] = t_end_ms
+                dopa_m[v, 0] = 0.0
+                dopa_n[v] = 1
+        # deliver the spikes of this slice: neurons first, then the inputs
+        n_total = n_out + in_stamp.shape[0]
+        e = slice_first
+        while e < n_total:
+            if e < n_out:
+                src = out_node[e]
+                stamp = out_stamp[e]
+                mult = out_mult[e]
+            else:
+                if in_pos >= in_stamp.shape[0] or in_stamp[in_pos] > t_end:
+                    break
+                src = in_src[in_pos]
+                stamp = in_stamp[in_pos]
+                mult = 1
+                in_pos += 1
+            e += 1
+            for j in range(src_ptr[src], src_ptr[src + 1]):
+                kind = c_kind[j]
+                tgt = c_post[j]
+                slot_j = (stamp + c_d[j] - 1) % ring
+                if kind == 3:
+                    vt_buf[tgt, slot_j] += mult
+                    continue
+                if kind == 1:
+                    _stdp_send(j, stamp, tps, c_post, c_d, c_w, spar, c_set[j], kplus, tlast, fac,
+                               tmi, hist_t, hist_k, hist_c, hist_n, hist_end)
+                elif kind == 2:
+                    _da_update(j, c_vt[j], stamp, True, tps, c_post, c_d, c_w, spar, c_set[j], kplus, cel,
+                               nda, tlast, tlast_step, didx, dopa_s, dopa_t, dopa_m, dopa_n, tmi,
+                               hist_t, hist_k, hist_c, hist_n, hist_end)
+                w = c_w[j]
+                tm = model[tgt]
+                if tm == 3:
+                    if c_rport[j] == 0:
+                        bex[tgt, slot_j] += mult
+                elif tm == 2:
+                    if w > 0.0:
+                        bex[tgt, slot_j] += w * mult
+                    else:
+                        binh[tgt, slot_j] += -w * mult
+                else:
+                    weighted = w * mult
+                    if weighted > 0.0:
+                        bex[tgt, slot_j] += weighted
+                    else:
+                        binh[tgt, slot_j] += weighted
+        slice_first = n_out
+        # stdp_synapse: potentiation for post spikes that have reached their synapses
+        if rev_conn.shape[0] > 0:
+            for i in range(n):
+                if rev_ptr[i + 1] == rev_ptr[i] or hist_n[i] == 0:
+                    continue
+                newest = hist_t[i, (hist_end[i] - 1) % hist_t.shape[1]]
+                if newest <= t_end - m - max_d:
+                    continue
+                for q in range(rev_ptr[i], rev_ptr[i + 1]):
+                    j = rev_conn[q]
+                    _stdp_facilitate(j, t_end, tps, c_post, c_d, c_w, spar, c_set[j], kplus,
+                                     tlast, fac, hist_t, hist_c, hist_n, hist_end)
+    return n_out
+
+
+def empty_outputs(capacity: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Output arrays (neuron, stamp, multiplicity) for ``capacity`` spikes."""
+    return (np.zeros(capacity, np.int64), np.zeros(capacity, np.int64),
+            np.zeros(capacity, np.int64))

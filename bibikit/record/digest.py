@@ -1,0 +1,32 @@
+"""The recording digest: sha256 over the recorded messages in log order.
+
+Each message contributes ``topic`` (UTF-8), a NUL byte, ``log_time`` (ns, 8 bytes little
+endian), the payload length (8 bytes little endian) and the payload bytes. The length
+prefixes make the framing unambiguous, so no two different recordings share a digest by
+concatenation accident.
+"""
+
+from __future__ import annotations
+
+import hashlib
+
+
+class MessageDigest:
+    """Incremental digest of a message sequence, rendered as ``"sha256:<hex>"``."""
+
+    def __init__(self) -> None:
+        self._hash = hashlib.sha256()
+        self.count = 0
+
+    def update(self, topic: str, log_time_ns: int, payload: bytes) -> None:
+        """Add one message (in the order it was recorded)."""
+        self._hash.update(topic.encode("utf-8"))
+        self._hash.update(b"\0")
+        self._hash.update(log_time_ns.to_bytes(8, "little", signed=False))
+        self._hash.update(len(payload).to_bytes(8, "little", signed=False))
+        self._hash.update(payload)
+        self.count += 1
+
+    def hexdigest(self) -> str:
+        """The digest so far, ``"sha256:<64 hex digits>"``."""
+        return "sha256:" + self._hash.hexdigest()

@@ -1,0 +1,189 @@
+"""Reading recordings back: messages, manifest, attachments, verification and salvage.
+
+Every reader goes through the ``mcap`` library's own readers, so what bibikit reads is what
+Foxglove or any other MCAP tool reads. Messages are returned in the order they were written
+(non-decreasing simulated time), which is the order the digest is computed in.
+"""
+
+from __future__ import annotations
+
+import json
+import struct
+from collections.abc import Iterator
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from mcap.exceptions import McapError
+from mcap.reader import make_reader
+from mcap.records import Attachment, Channel, Message, Metadata
+from mcap.stream_reader import StreamReader
+
+from bibikit.errors import UserError
+from bibikit.record.digest import MessageDigest
+from bibikit.record.encoding import decode
+from bibikit.record.writer import DIGEST_NAME, MANIFEST_NAME
+
+Record = tuple[str, int, dict[str, Any]]
+
+
+class RecordingError(UserError):
+    """A recording that cannot be read (missing, not MCAP, truncated where a whole file is
+    needed)."""
+
+
+def _open(path: str | Path):
+    try:
+        return open(path, "rb")
+    except OSError as error:
+        raise RecordingError(f"{path}: cannot open recording: {error.strerror}") from None
+
+
+def _raw_messages(path: str | Path, *, validate_crcs: bool = False) -> Iterator[tuple[str, int, bytes]]:
+    with _open(path) as stream:
+        try:
+            reader = make_reader(stream, validate_crcs=validate_crcs)
+            for _, channel, message in reader.iter_messages(log_time_order=False):
+                yield channel.topic, message.log_time, message.data
+        except (McapError, ValueError, EOFError) as error:
+            raise RecordingError(
+                f"{path}: not a complete MCAP recording ({error})",
+                hint="a crash-truncated file can be read with bibikit.record.salvage()",
+            ) from None
+
+
+def read_messages(path: str | Path) -> Iterator[Record]:
+    """Yield (topic, log_time_ns, decoded payload) for every message, in recorded order."""
+    for topic, log_time, data in _raw_messages(path):
+        yield topic, log_time, decode(data)
+
+
+def _metadata(path: str | Path) -> dict[str, dict[str, str]]:
+    with _open(path) as stream:
+        try:
+            return {m.name: dict(m.metadata) for m in make_reader(stream).iter_metadata()}
+        except (McapError, ValueError, EOFError) as error:
+            raise RecordingError(f"{path}: not a complete MCAP recording ({error})") from None
+
+
+def read_manifest(path: str | Path) -> dict[str, Any]:
+    """The ``bibikit.manifest`` metadata of a recording."""
+    records = _metadata(path)
+    if MANIFEST_NAME not in records:
+        raise RecordingError(f"{path}: no {MANIFEST_NAME} metadata; not a bibikit recording")
+    return json.loads(records[MANIFEST_NAME]["json"])
+
+
+def read_attachments(path: str | Path) -> dict[str, bytes]:
+    """Name → content of every attached file (the spec files, transfer functions, models)."""
+    with _open(path) as stream:
+        try:
+            return {a.name: a.data for a in make_reader(stream).iter_attachments()}
+        except (McapError, ValueError, EOFError) as error:
+            raise RecordingError(f"{path}: not a complete MCAP recording ({error})") from None
+
+
+@dataclass(frozen=True)
+class VerifyResult:
+    """What :func:`verify` found.
+
+    Args:
+        ok: no problem found.
+        digest: the digest recomputed from the messages.
+        recorded_digest: the digest the writer stored at close (None if absent).
+        message_count: messages read.
+        problems: one sentence per problem.
+    """
+
+    ok: bool
+    digest: str | None
+    recorded_digest: str | None
+    message_count: int
+    problems: tuple[str, ...] = ()
+
+
+def verify(path: str | Path) -> VerifyResult:
+    """Check a finished recording: CRCs valid, summary present, message count as the summary
+    says, log times non-decreasing, recomputed digest equal to the recorded one."""
+    problems: list[str] = []
+    digest = MessageDigest()
+    with _open(path) as stream:
+        try:
+            reader = make_reader(stream, validate_crcs=True)
+            summary = reader.get_summary()
+            if summary is None:
+                problems.append("no summary section (file not finished)")
+            last = -1
+            for _, channel, message in reader.iter_messages(log_time_order=False):
+                if message.log_time < last:
+                    problems.append(
+                        f"{channel.topic} at {message.log_time} ns is before the previous message"
+                    )
+                last = message.log_time
+                digest.update(channel.topic, message.log_time, message.data)
+            recorded = {m.name: m.metadata for m in reader.iter_metadata()}
+        except (McapError, ValueError, EOFError) as error:
+            return VerifyResult(False, None, None, digest.count, (f"unreadable: {error}",))
+    statistics = summary.statistics if summary is not None else None
+    if statistics is not None and statistics.message_count != digest.count:
+        problems.append(
+            f"summary counts {statistics.message_count} messages, file holds {digest.count}"
+        )
+    recorded_digest = recorded.get(DIGEST_NAME, {}).get("digest")
+    if recorded_digest is None:
+        problems.append(f"no {DIGEST_NAME} metadata")
+    elif recorded_digest != digest.hexdigest():
+        problems.append(f"recorded digest {recorded_digest} != recomputed {digest.hexdigest()}")
+    if MANIFEST_NAME not in recorded:
+        problems.append(f"no {MANIFEST_NAME} metadata")
+    return VerifyResult(not problems, digest.hexdigest(), recorded_digest, digest.count,
+                        tuple(problems))
+
+
+@dataclass
+class SalvageResult:
+    """What could be read from a possibly truncated recording.
+
+    Args:
+        messages: (topic, log_time_ns, payload) of every message in whole chunks.
+        manifest: the manifest, if its record survived.
+        attachments: the attachments that survived.
+        complete: the file ended with its footer (nothing was lost).
+        digest: digest of the salvaged messages.
+        error: why reading stopped early, if it did.
+    """
+
+    messages: list[Record] = field(default_factory=list)
+    manifest: dict[str, Any] | None = None
+    attachments: dict[str, bytes] = field(default_factory=dict)
+    complete: bool = False
+    digest: str = ""
+    error: str | None = None
+
+
+def salvage(path: str | Path) -> SalvageResult:
+    """Read everything up to the last whole chunk of a crash-truncated recording."""
+    from mcap.records import Footer
+
+    result = SalvageResult()
+    topics: dict[int, str] = {}
+    digest = MessageDigest()
+    with _open(path) as stream:
+        try:
+            for record in StreamReader(stream, validate_crcs=True).records:
+                if isinstance(record, Channel):
+                    topics[record.id] = record.topic
+                elif isinstance(record, Message):
+                    topic = topics[record.channel_id]
+                    digest.update(topic, record.log_time, record.data)
+                    result.messages.append((topic, record.log_time, decode(record.data)))
+                elif isinstance(record, Metadata) and record.name == MANIFEST_NAME:
+                    result.manifest = json.loads(record.metadata["json"])
+                elif isinstance(record, Attachment):
+                    result.attachments[record.name] = record.data
+                elif isinstance(record, Footer):
+                    result.complete = True
+        except (McapError, ValueError, EOFError, KeyError, OSError, struct.error) as error:
+            result.error = f"{type(error).__name__}: {error}".rstrip(": ")
+    result.digest = digest.hexdigest()
+    return result

@@ -1,0 +1,151 @@
+"""JSON Schemas of the recorded topics, and builders of their payloads.
+
+Schema names follow ROS (``sensor_msgs/msg/Imu``) where the message is a ROS message, Foxglove
+(``foxglove.PoseInFrame``, with Foxglove's published JSON schema) where Foxglove's panels
+should understand it, and ``bibikit.*`` for the brain's own records.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import Any
+
+import numpy as np
+
+from bibikit.simtime import NS_PER_S
+
+_NUMBER = {"type": "number"}
+
+
+def _object(title: str, **properties: Any) -> dict[str, Any]:
+    return {"title": title, "type": "object", "properties": properties}
+
+
+def _xyz(title: str) -> dict[str, Any]:
+    return _object(title, x=_NUMBER, y=_NUMBER, z=_NUMBER)
+
+
+def _xyzw(title: str) -> dict[str, Any]:
+    return _object(title, x=_NUMBER, y=_NUMBER, z=_NUMBER, w=_NUMBER)
+
+
+_HEADER = _object(
+    "std_msgs/msg/Header", stamp={"type": "number", "description": "simulated time (s)"},
+    frame_id={"type": "string"},
+)
+
+IMU = (
+    "sensor_msgs/msg/Imu",
+    _object(
+        "sensor_msgs/msg/Imu",
+        header=_HEADER,
+        orientation=_xyzw("geometry_msgs/msg/Quaternion"),
+        angular_velocity=_xyz("geometry_msgs/msg/Vector3"),
+        linear_acceleration=_xyz("geometry_msgs/msg/Vector3"),
+        roll={"type": "number", "description": "rad"},
+        pitch={"type": "number", "description": "rad"},
+        yaw={"type": "number", "description": "rad"},
+    ),
+)
+
+TWIST = (
+    "geometry_msgs/msg/Twist",
+    _object(
+        "geometry_msgs/msg/Twist",
+        linear=_xyz("geometry_msgs/msg/Vector3"),
+        angular=_xyz("geometry_msgs/msg/Vector3"),
+    ),
+)
+
+POSE_IN_FRAME = (
+    "foxglove.PoseInFrame",
+    {
+        "title": "foxglove.PoseInFrame",
+        "description": "A timestamped pose for an object or reference frame in 3D space",
+        "type": "object",
+        "properties": {
+            "timestamp": {
+                "type": "object",
+                "title": "time",
+                "properties": {
+                    "sec": {"type": "integer", "minimum": 0},
+                    "nsec": {"type": "integer", "minimum": 0, "maximum": 999999999},
+                },
+                "description": "Timestamp of pose",
+            },
+            "frame_id": {
+                "type": "string",
+                "description": "Frame of reference for pose position and orientation",
+            },
+            "pose": {
+                "title": "foxglove.Pose",
+                "description": "Pose in 3D space",
+                "type": "object",
+                "properties": {
+                    "position": _xyz("foxglove.Vector3"),
+                    "orientation": _xyzw("foxglove.Quaternion"),
+                },
+            },
+        },
+    },
+)
+
+SPIKES = (
+    "bibikit.Spikes",
+    _object(
+        "bibikit.Spikes",
+        neurons={"type": "array", "items": {"type": "integer"},
+                 "description": "neuron indices within the population"},
+        times_ms={"type": "array", "items": _NUMBER, "description": "spike times (ms)"},
+    ),
+)
+
+VOLTAGE = (
+    "bibikit.Voltage",
+    _object("bibikit.Voltage", V_m={"type": "array", "items": _NUMBER,
+                                     "description": "membrane potential per neuron (mV)"}),
+)
+
+WEIGHTS = (
+    "bibikit.Weights",
+    _object("bibikit.Weights", weight={"type": "array", "items": _NUMBER,
+                                        "description": "weights in plan order (pA or nS)"}),
+)
+
+EVENT = (
+    "bibikit.Event",
+    _object("bibikit.Event", kind={"type": "string"}, data={"type": "object"}),
+)
+
+
+def pose_in_frame(
+    log_time_ns: int, position: Sequence[float], orientation: Sequence[float],
+    frame_id: str = "world",
+) -> dict[str, Any]:
+    """A ``foxglove.PoseInFrame`` payload.
+
+    Args:
+        log_time_ns: simulated time (ns).
+        position: x, y, z (m).
+        orientation: quaternion x, y, z, w.
+        frame_id: the frame the pose is expressed in.
+    """
+    sec, nsec = divmod(log_time_ns, NS_PER_S)
+    x, y, z = (float(v) for v in position)
+    qx, qy, qz, qw = (float(v) for v in orientation)
+    return {
+        "timestamp": {"sec": sec, "nsec": nsec},
+        "frame_id": frame_id,
+        "pose": {"position": {"x": x, "y": y, "z": z},
+                 "orientation": {"x": qx, "y": qy, "z": qz, "w": qw}},
+    }
+
+
+def spikes_payload(neurons: np.ndarray, steps: np.ndarray, resolution_ms: float) -> dict[str, Any]:
+    """A ``bibikit.Spikes`` payload from engine spike steps.
+
+    Times are ``step * resolution_ms`` rounded to 1e-9 ms, so 3 steps of 0.1 ms record as
+    0.3, not 0.30000000000000004.
+    """
+    times = np.round(np.asarray(steps, dtype=np.float64) * resolution_ms, 9)
+    return {"neurons": np.asarray(neurons).tolist(), "times_ms": times.tolist()}

@@ -1,0 +1,198 @@
+"""Writing one experiment recording (MCAP with JSON messages and JSON Schema schemas).
+
+Small chunks written to an unbuffered file keep a crash's loss to the last chunk (about
+64 KiB of messages); the manifest and the spec files go first, so even a truncated file says
+what produced it. The file is finished on every exit path: use the :class:`Recorder` as a
+context manager and it writes a final ``end`` event with how the run ended.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+from collections.abc import Sequence
+from pathlib import Path
+from types import TracebackType
+from typing import Any, Self
+
+from mcap.writer import CompressionType, Writer
+
+from bibikit.record.digest import MessageDigest
+from bibikit.record.encoding import encode
+from bibikit.record.schemas import EVENT
+
+MANIFEST_NAME = "bibikit.manifest"
+DIGEST_NAME = "bibikit.digest"
+EVENTS_TOPIC = "/experiment/events"
+CHUNK_SIZE = 64 * 1024
+PROFILE = "bibikit"
+
+
+def _compression() -> CompressionType:
+    try:
+        import zstandard  # noqa: F401
+    except ImportError:
+        return CompressionType.NONE
+    return CompressionType.ZSTD
+
+
+class Recorder:
+    """An open recording; messages must be written in non-decreasing simulated time.
+
+    Args:
+        path: the ``.mcap`` file to create (overwritten).
+        manifest: JSON-ready dict stored as the ``bibikit.manifest`` metadata record.
+        attachments: (name, content) of every file the experiment consists of; stored with
+            log_time 0 so the recording alone can be replayed.
+    """
+
+    def __init__(
+        self, path: str | Path, *, manifest: dict[str, Any],
+        attachments: Sequence[tuple[str, bytes]] = (),
+    ) -> None:
+        self.path = Path(path)
+        self._file = _DirectFile(self.path)
+        self._writer = Writer(self._file, chunk_size=CHUNK_SIZE, compression=_compression())
+        self._writer.start(profile=PROFILE, library=f"bibikit+{self._writer_library()}")
+        self._channels: dict[str, int] = {}
+        self._schemas: dict[str, int] = {}
+        self._digest = MessageDigest()
+        self._last_time = 0
+        self._result: str | None = None
+        self._writer.add_metadata(MANIFEST_NAME, {"json": json.dumps(manifest, sort_keys=True)})
+        for name, data in attachments:
+            self._writer.add_attachment(
+                create_time=0, log_time=0, name=name, media_type=_media_type(name), data=data
+            )
+        self.register(EVENTS_TOPIC, *EVENT)
+
+    @staticmethod
+    def _writer_library() -> str:
+        from importlib.metadata import version
+
+        return f"mcap-python/{version('mcap')}"
+
+    @property
+    def closed(self) -> bool:
+        """Whether :meth:`close` has finished the file."""
+        return self._result is not None
+
+    @property
+    def message_count(self) -> int:
+        """Messages written so far."""
+        return self._digest.count
+
+    def register(self, topic: str, schema_name: str, schema: dict[str, Any]) -> None:
+        """Declare ``topic`` with its JSON Schema; registering the same topic twice is a no-op."""
+        if topic in self._channels:
+            return
+        schema_id = self._schemas.get(schema_name)
+        if schema_id is None:
+            data = json.dumps(schema, sort_keys=True).encode("utf-8")
+            schema_id = self._writer.register_schema(schema_name, "jsonschema", data)
+            self._schemas[schema_name] = schema_id
+        self._channels[topic] = self._writer.register_channel(topic, "json", schema_id)
+
+    def write(self, topic: str, log_time_ns: int, payload: dict[str, Any] | bytes) -> None:
+        """Record one message at simulated time ``log_time_ns`` (also its publish time).
+
+        Args:
+            topic: a registered topic.
+            log_time_ns: simulated time (ns), not before the previous message's.
+            payload: a JSON-ready dict, or JSON bytes already encoded with
+                :func:`bibikit.record.encoding.encode`.
+        """
+        if self._result is not None:
+            raise RuntimeError(f"recording {self.path} is closed")
+        channel = self._channels.get(topic)
+        if channel is None:
+            raise KeyError(f"topic {topic!r} was not registered")
+        if log_time_ns < self._last_time:
+            raise ValueError(
+                f"{topic} at {log_time_ns} ns is before the previous message ({self._last_time} ns)"
+            )
+        data = payload if isinstance(payload, bytes) else encode(payload)
+        self._writer.add_message(
+            channel, log_time=log_time_ns, data=data, publish_time=log_time_ns,
+            sequence=self._digest.count,
+        )
+        self._digest.update(topic, log_time_ns, data)
+        self._last_time = log_time_ns
+
+    def event(self, log_time_ns: int, kind: str, data: dict[str, Any] | None = None) -> None:
+        """Record an experiment event (fall, reset, TF disabled, ...) on ``/experiment/events``."""
+        self.write(EVENTS_TOPIC, log_time_ns, {"kind": kind, "data": data or {}})
+
+    def close(self, status: str = "completed") -> str:
+        """Write the final ``end`` event, finish the file and return the digest. Safe twice.
+
+        Args:
+            status: how the run ended (``completed``, ``interrupted``, ``failed: ...``).
+        """
+        if self._result is not None:
+            return self._result
+        try:
+            self.event(self._last_time, "end", {"status": status})
+            digest = self._digest.hexdigest()
+            self._writer.add_metadata(
+                DIGEST_NAME, {"digest": digest, "message_count": str(self._digest.count)}
+            )
+            self._writer.finish()
+            self._result = digest
+        finally:
+            self._file.close()
+            if self._result is None:
+                self._result = self._digest.hexdigest()
+        return self._result
+
+    def __enter__(self) -> Self:
+        return self
+
+    def __exit__(
+        self, kind: type[BaseException] | None, error: BaseException | None,
+        traceback: TracebackType | None,
+    ) -> None:
+        if kind is None:
+            self.close("completed")
+        elif issubclass(kind, KeyboardInterrupt):
+            self.close("interrupted")
+        else:
+            self.close(f"failed: {kind.__name__}: {error}")
+
+
+class _DirectFile:
+    """A write-only file without a user-space buffer: each record or finished chunk the MCAP
+    writer emits reaches the operating system at once, so a killed process loses at most
+    the chunk being built."""
+
+    def __init__(self, path: Path) -> None:
+        self._fd = os.open(path, os.O_WRONLY | os.O_CREAT | os.O_TRUNC, 0o644)
+        self._position = 0
+
+    def write(self, data: bytes) -> int:
+        view = memoryview(data)
+        while view:
+            written = os.write(self._fd, view)
+            view = view[written:]
+        self._position += len(data)
+        return len(data)
+
+    def tell(self) -> int:
+        return self._position
+
+    def flush(self) -> None:
+        """Nothing is buffered here."""
+
+    def close(self) -> None:
+        if self._fd >= 0:
+            os.close(self._fd)
+            self._fd = -1
+
+
+def _media_type(name: str) -> str:
+    suffix = Path(name).suffix.lower()
+    return {
+        ".py": "text/x-python", ".yaml": "application/yaml", ".yml": "application/yaml",
+        ".json": "application/json", ".xml": "application/xml", ".bibi": "application/xml",
+        ".exc": "application/xml", ".urdf": "application/xml", ".sdf": "application/xml",
+    }.get(suffix, "application/octet-stream")

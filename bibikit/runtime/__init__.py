@@ -1,0 +1,8 @@
+"""Compile a spec into a run plan, and run it: ``compile_spec`` then ``Experiment``."""
+
+from __future__ import annotations
+
+from bibikit.runtime.compile import CompileError, compile_spec
+from bibikit.runtime.experiment import Experiment, RunError
+
+__all__ = ["CompileError", "Experiment", "RunError", "compile_spec"]

@@ -1,0 +1,326 @@
+"""Compile a validated spec into a frozen :class:`RunPlan`.
+
+Everything random about the network (connectivity, initial weights, drawn delays) is drawn
+here, from one named stream per projection and quantity, so adding a projection never shifts
+the draws of another and both engines receive the same explicit network.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from bibikit.brain.connect import connect, draw
+from bibikit.brain.plan import (
+    NetworkPlan,
+    PopulationPlan,
+    ProjectionPlan,
+    VolumeTransmitterPlan,
+)
+from bibikit.errors import UserError
+from bibikit.runtime.plan import DeclarativeTFPlan, PythonTFPlan, RecordingPlan, RunPlan
+from bibikit.seeding import check_seed, stream
+from bibikit.simtime import ms_to_ns, s_to_ns
+from bibikit.spec import Spec
+from bibikit.spec import model as m
+
+
+class CompileError(UserError):
+    """The spec is valid but cannot be run as written (e.g. no duration, an NRP brain script)."""
+
+
+def compile_spec(
+    spec: Spec,
+    *,
+    seed: int | None = None,
+    duration_s: float | None = None,
+    entry: Path | None = None,
+) -> RunPlan:
+    """Resolve ``spec`` into a run plan.
+
+    Args:
+        spec: a loaded, validated spec.
+        seed: overrides the experiment seed.
+        duration_s: overrides the experiment timeout (simulated seconds).
+        entry: the file the spec was loaded from (recorded so replay can load it again).
+    """
+    root = spec.model
+    experiment = root.experiment or m.Experiment(name="brain only")
+    bibi = root.bibi or m.Bibi()
+    run_seed = check_seed(experiment.seed if seed is None else seed)
+    duration = duration_s if duration_s is not None else experiment.timeout
+    if duration is None:
+        raise CompileError(
+            "the spec sets no duration",
+            hint="set experiment.timeout (s) in the spec, or pass --duration SECONDS",
+        )
+    period_ns = ms_to_ns(bibi.timestep)
+    duration_ns = s_to_ns(duration)
+    duration_ns -= duration_ns % period_ns
+    if duration_ns <= 0:
+        raise CompileError(f"a run of {duration} s is shorter than one control period")
+    if bibi.brain is None and bibi.brain_model is not None and bibi.brain_model.file:
+        raise CompileError(
+            f"the brain script {bibi.brain_model.file} is a PyNN program, which bibikit does "
+            "not run",
+            hint="describe the brain declaratively in the bibikit brain extension (docs/spec.md)",
+        )
+    brain = bibi.brain or m.Brain()
+    network = _network(brain, run_seed)
+    sizes = {population.name: population.size for population in brain.populations}
+    return RunPlan(
+        name=experiment.name,
+        seed=run_seed,
+        period_ns=period_ns,
+        duration_ns=duration_ns,
+        network=network,
+        populations=sizes,
+        views=_views(bibi.brain_model, brain),
+        mode=bibi.mode or "SynchronousNestSimulation",
+        world=_world(spec, experiment, bibi),
+        python_tfs=tuple(_python_tfs(spec, bibi)),
+        declarative_tfs=tuple(
+            DeclarativeTFPlan(tf.kind, tf.model_dump(mode="json"), _where(spec, tf))
+            for tf in bibi.transfer_functions
+            if tf.kind in m.DECLARATIVE_TF_KINDS
+        ),
+        recording=_recording(bibi.recording),
+        attachments=tuple((file.relpath, file.data) for file in spec.files),
+        spec_digest=spec.digest,
+        entry=_entry(spec.root, entry),
+        overrides=tuple(spec.overrides),
+    )
+
+
+def _entry(root: Path, entry: Path | None) -> str:
+    if entry is None:
+        return ""
+    return entry.resolve().relative_to(root.resolve()).as_posix()
+
+
+def _where(spec: Spec, node: object) -> str:
+    location = spec.location(node)
+    return str(location) if location else ""
+
+
+# --------------------------------------------------------------------------- brain
+def _network(brain: m.Brain, seed: int) -> NetworkPlan:
+    sizes = {population.name: population.size for population in brain.populations}
+    return NetworkPlan(
+        resolution_ms=brain.resolution,
+        populations=tuple(
+            PopulationPlan(p.name, p.model, p.size, dict(p.params)) for p in brain.populations
+        ),
+        projections=tuple(_projection(p, sizes, brain.resolution, seed) for p in brain.projections),
+        volume_transmitters=tuple(
+            VolumeTransmitterPlan(vt.name, vt.source) for vt in brain.volume_transmitters
+        ),
+    )
+
+
+def _projection(
+    projection: m.Projection, sizes: dict[str, int], resolution_ms: float, seed: int
+) -> ProjectionPlan:
+    pre_ids = np.asarray(projection.source.select(sizes[projection.source.population]), np.int64)
+    post_ids = np.asarray(projection.target.select(sizes[projection.target.population]), np.int64)
+    connector = projection.connector.model_dump(exclude={"rule"})
+    pairs = connector.pop("pairs", None)
+    if pairs is not None:
+        connector["pairs"] = [(pair["pre"], pair["post"]) for pair in pairs]
+    rng = stream(seed, f"brain.connectivity.{projection.name}")
+    pre, post = connect(projection.connector.rule, len(pre_ids), len(post_ids), rng, **connector)
+    count = len(pre)
+    weight = draw(_value(projection.weight), count, stream(seed, f"brain.weight.{projection.name}"))
+    delay = draw(_value(projection.delay), count, stream(seed, f"brain.delay.{projection.name}"))
+    # NEST rounds delays to the grid and needs at least one step.
+    delay = np.maximum(np.round(delay / resolution_ms), 1.0) * resolution_ms
+    return ProjectionPlan(
+        name=projection.name,
+        source=projection.source.population,
+        target=projection.target.population,
+        pre=pre_ids[pre],
+        post=post_ids[post],
+        weight=weight,
+        delay=delay,
+        synapse=projection.synapse.model,
+        synapse_params=dict(projection.synapse.params),
+        volume_transmitter=projection.synapse.volume_transmitter,
+        receptor_type=projection.receptor_type,
+    )
+
+
+def _value(value: Any) -> Any:
+    """A weight or delay as ``connect.draw`` takes it: a float or a distribution dict."""
+    return value.model_dump() if hasattr(value, "model_dump") else float(value)
+
+
+def _views(
+    brain_model: m.BrainModel | None, brain: m.Brain
+) -> dict[str, tuple[str, tuple[int, ...]]]:
+    """BIBI population selectors over the circuit (the declarative populations, concatenated)."""
+    circuit: list[tuple[str, int]] = [
+        (population.name, index)
+        for population in brain.populations
+        for index in range(population.size)
+    ]
+    views: dict[str, tuple[str, tuple[int, ...]]] = {}
+    for selector in brain_model.populations if brain_model else ():
+        if isinstance(selector, m.CountSelector):
+            continue
+        members = [circuit[i] for i in selector.indices() if i < len(circuit)]
+        names = {name for name, _ in members}
+        if len(names) > 1:
+            raise CompileError(
+                f"BIBI population '{selector.population}' spans populations "
+                f"{sorted(names)}; a view must lie within one population"
+            )
+        if members:
+            views[selector.population] = (members[0][0], tuple(i for _, i in members))
+    return views
+
+
+# --------------------------------------------------------------------------- transfer functions
+def _python_tfs(spec: Spec, bibi: m.Bibi) -> list[PythonTFPlan]:
+    plans = []
+    for tf in bibi.transfer_functions:
+        if not isinstance(tf, m.PythonTF):
+            continue
+        if tf.src:
+            path = spec.root / tf.src
+            code, filename, offset = path.read_text(encoding="utf-8"), tf.src, 0
+        else:
+            location = spec.location(tf)
+            code = tf.code or ""
+            filename = location.file if location else "<inline>"
+            offset = location.line if location else 0
+        plans.append(
+            PythonTFPlan(
+                filename=filename,
+                code=code,
+                active=tf.active,
+                priority=tf.priority,
+                on_error=tf.on_error,
+                line_offset=offset,
+                where=_where(spec, tf),
+            )
+        )
+    return plans
+
+
+def _recording(recording: m.Recording | None) -> RecordingPlan:
+    if recording is None:
+        return RecordingPlan()
+    return RecordingPlan(tuple(recording.voltages), tuple(recording.weights), recording.every)
+
+
+# --------------------------------------------------------------------------- world
+def _world(spec: Spec, experiment: m.Experiment, bibi: m.Bibi) -> Any:
+    bodies = [body for body in bibi.bodies if body.robot is not None]
+    if not bodies:
+        return None
+    if len(bodies) > 1:
+        raise CompileError("bibikit runs one robot per experiment for now")
+    from bibikit.world import plan as w  # the plan module imports no pybullet
+
+    body = bodies[0]
+    robot = body.robot
+    assert robot is not None
+    environment = experiment.environment or m.Environment()
+    world = environment.world or m.World()
+    pose = _pose(environment.robot_poses, body.robot_id)
+    base_link = robot.base_link or "chassis"
+    sensors, actuators = robot.sensors, robot.actuators
+    events = experiment.events or m.Events()
+    return w.WorldPlan(
+        robot=w.RobotPlan(
+            model=_inside(spec.root, robot.model),
+            base_link=base_link,
+            pose=pose,
+            where=_where(spec, robot),
+        ),
+        physics_step_ms=world.physics_step,
+        gravity=tuple(world.gravity),
+        solver_iterations=world.solver_iterations,
+        ground_friction=world.ground.friction,
+        arena=(
+            w.ArenaPlan(world.walls.half_extent, world.walls.height, world.walls.thickness)
+            if world.walls
+            else None
+        ),
+        imus=tuple(
+            w.ImuPlan(
+                name=imu.name,
+                link=imu.link or base_link,
+                topic=imu.topic,
+                noise=w.ImuNoise(**imu.noise.model_dump()),
+                where=_where(spec, imu),
+            )
+            for imu in [sensors.imu]
+            if imu
+        ),
+        joint_states=tuple(
+            w.JointStatesPlan(js.topic, tuple(js.joints), _where(spec, js))
+            for js in [sensors.joint_states]
+            if js
+        ),
+        base_poses=tuple(
+            w.BasePosePlan(bp.topic, _where(spec, bp)) for bp in [sensors.base_pose] if bp
+        ),
+        diff_drives=tuple(
+            w.DiffDrivePlan(
+                left_joint=dd.left_joint,
+                right_joint=dd.right_joint,
+                wheel_radius=dd.wheel_radius,
+                wheel_separation=dd.wheel_separation,
+                max_torque=dd.max_torque,
+                topic=dd.topic,
+                max_wheel_speed=dd.max_wheel_speed,
+                where=_where(spec, dd),
+            )
+            for dd in [actuators.diff_drive]
+            if dd
+        ),
+        joint_motors=tuple(
+            w.JointMotorPlan(a.topic, tuple(a.joints), mode, a.max_torque, _where(spec, a))
+            for mode, a in (("velocity", actuators.joint_velocity), ("torque", actuators.joint_torque))
+            if a
+        ),
+        falls=tuple(
+            w.FallPlan(f.angle, f.threshold, f.reset, f.reset_tilt, _where(spec, f))
+            for f in [events.fall]
+            if f
+        ),
+        pushes=tuple(
+            w.PushPlan(
+                at=p.at,
+                duration=p.duration,
+                force=tuple(p.force),
+                link=p.link or base_link,
+                repeat=p.repeat,
+                where=_where(spec, p),
+            )
+            for p in events.pushes
+        ),
+    )
+
+
+def _pose(poses: Sequence[m.RobotPose], robot_id: str) -> Any:
+    from bibikit.world.plan import PosePlan
+
+    for pose in poses:
+        if pose.robot_id in (None, robot_id):
+            return PosePlan(
+                pose.x, pose.y, pose.z, pose.roll or 0.0, pose.pitch or 0.0, pose.yaw or 0.0
+            )
+    return PosePlan()
+
+
+def _inside(root: Path, relpath: str) -> Path:
+    """``relpath`` resolved under the spec folder (the validator already refused escapes)."""
+    path = (root / relpath).resolve()
+    if not path.is_relative_to(root.resolve()):
+        raise CompileError(f"{relpath} lies outside the spec folder {root}")
+    return path

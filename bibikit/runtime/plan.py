@@ -1,0 +1,67 @@
+"""The frozen run plan: a spec compiled into everything the loop needs, nothing left to draw.
+
+Spec (pydantic, editable, with source locations) → RunPlan (frozen, resolved: integer-ns
+periods, explicit connections, absolute paths) → Experiment (live). Every node that can fail
+at run time keeps the place it was defined (``where``), so errors point at the spec line.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from typing import Any
+
+from bibikit.brain.plan import NetworkPlan
+
+
+@dataclass(frozen=True)
+class PythonTFPlan:
+    """An NRP Python transfer function: its code and how the BIBI declared it."""
+
+    filename: str
+    code: str
+    active: bool = True
+    priority: int = 0
+    on_error: str = "stop"
+    line_offset: int = 0
+    where: str = ""
+
+
+@dataclass(frozen=True)
+class DeclarativeTFPlan:
+    """A declarative transfer function (``signal``, ``gaussian_encoder``, ...) and its config."""
+
+    kind: str
+    config: Mapping[str, Any]
+    where: str = ""
+
+
+@dataclass(frozen=True)
+class RecordingPlan:
+    """Which voltages and weights to record (spikes are always recorded), every N periods."""
+
+    voltages: tuple[str, ...] = ()
+    weights: tuple[str, ...] = ()
+    every: int = 1
+
+
+@dataclass(frozen=True)
+class RunPlan:
+    """One experiment, ready to run."""
+
+    name: str
+    seed: int
+    period_ns: int
+    duration_ns: int
+    network: NetworkPlan
+    populations: Mapping[str, int]
+    views: Mapping[str, tuple[str, tuple[int, ...]]]
+    mode: str = "SynchronousNestSimulation"
+    world: Any = None  # bibikit.world.plan.WorldPlan; kept untyped so the plan imports no pybullet
+    python_tfs: tuple[PythonTFPlan, ...] = ()
+    declarative_tfs: tuple[DeclarativeTFPlan, ...] = ()
+    recording: RecordingPlan = field(default_factory=RecordingPlan)
+    attachments: tuple[tuple[str, bytes], ...] = ()
+    spec_digest: str = ""
+    entry: str = ""
+    overrides: tuple[str, ...] = ()

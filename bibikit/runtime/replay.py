@@ -1,0 +1,65 @@
+"""Replay: re-run a recording from its attachments alone and compare digests."""
+
+from __future__ import annotations
+
+import tempfile
+from pathlib import Path, PurePosixPath
+from typing import Any
+
+from bibikit.errors import UserError
+from bibikit.record import read_attachments, read_manifest, verify
+from bibikit.simtime import NS_PER_S
+
+
+def _unpack(attachments: dict[str, bytes], folder: Path) -> None:
+    """Write the spec files into ``folder``, refusing names that would land outside it."""
+    for name, data in attachments.items():
+        relative = PurePosixPath(name)
+        if relative.is_absolute() or ".." in relative.parts:
+            raise UserError(f"attachment {name!r} would be written outside the replay folder")
+        target = folder.joinpath(*relative.parts)
+        target.parent.mkdir(parents=True, exist_ok=True)
+        target.write_bytes(data)
+
+
+def replay(recording: Path) -> dict[str, Any]:
+    """Run the experiment stored in ``recording`` again, in a temporary folder.
+
+    Returns:
+        ``{"match": bool, "recorded": digest, "replayed": digest}``.
+    """
+    from bibikit.runtime import Experiment, compile_spec
+    from bibikit.spec import load
+
+    checked = verify(recording)
+    if checked.recorded_digest is None:
+        raise UserError(
+            f"{recording}: the recording holds no digest: {'; '.join(checked.problems)}"
+        )
+    manifest = read_manifest(recording)
+    entry = manifest.get("entry")
+    if not entry:
+        raise UserError(f"{recording}: the manifest does not name the spec file it ran")
+    engine = manifest["engine"]
+    with tempfile.TemporaryDirectory(prefix="bibikit-replay-") as tmp:
+        folder = Path(tmp) / "spec"
+        _unpack(read_attachments(recording), folder)
+        spec = load(folder / entry, overrides=manifest.get("overrides", []))
+        plan = compile_spec(
+            spec,
+            seed=manifest["seed"],
+            duration_s=manifest["duration_ns"] / NS_PER_S,
+            entry=folder / entry,
+        )
+        experiment = Experiment(
+            plan,
+            out=Path(tmp) / "replay.mcap",
+            engine=engine["name"],
+            threads=int(engine.get("threads", 1)),
+        )
+        summary = experiment.run()
+    return {
+        "match": summary["digest"] == checked.recorded_digest,
+        "recorded": checked.recorded_digest,
+        "replayed": summary["digest"],
+    }

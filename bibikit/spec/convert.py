@@ -1,0 +1,122 @@
+"""Converting a spec between its two spellings, losslessly (same model after a round trip).
+
+Each spec file keeps its role and name: ``foo.exc`` ↔ ``foo.exc.yaml``, ``bar.bibi`` ↔
+``bar.bibi.yaml`` (a YAML file without that double suffix becomes ``<stem>.exc`` /
+``<stem>.bibi``). The other files of the spec (transfer functions, robot model, meshes) are
+copied beside the output when it goes to another folder, so the result is complete.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any, Literal
+
+from bibikit.errors import UserError
+from bibikit.spec.loader import Spec, load
+from bibikit.spec.model import Bibi, Experiment
+from bibikit.spec.yaml_codec import dump_yaml
+
+Spelling = Literal["yaml", "xml"]
+_HEADER = "# bibikit spec, YAML spelling (docs/spec.md); converted from {source}\n"
+
+
+def converted_name(name: str, role: Literal["exc", "bibi"], to: Spelling) -> str:
+    """The output file name for spec file ``name`` of ``role`` in spelling ``to``."""
+    lower = name.lower()
+    if to == "yaml":
+        if lower.endswith((".yaml", ".yml")):
+            return name
+        stem = name.rsplit(".", 1)[0] if "." in name else name
+        return f"{stem}.{role}.yaml"
+    for suffix in (".yaml", ".yml"):
+        if lower.endswith(suffix):
+            name = name[: -len(suffix)]
+            break
+    else:
+        if lower.endswith((".exc", ".bibi")):
+            return name
+    if name.lower().endswith(f".{role}"):
+        return name
+    return f"{name}.{role}"
+
+
+def _plain(node: Experiment | Bibi) -> Any:
+    return node.model_dump(mode="json", by_alias=True, exclude_defaults=True)
+
+
+def convert(path: Path, to: Spelling, out_dir: Path | None = None) -> list[Path]:
+    """Write the spec at ``path`` in spelling ``to`` into ``out_dir`` (default: its folder).
+
+    Returns the files written. Raises SpecError when the spec is invalid.
+    """
+    spec = load(Path(path))
+    out_dir = Path(out_dir) if out_dir is not None else spec.root
+    out_dir.mkdir(parents=True, exist_ok=True)
+    model = spec.model
+    entry = Path(path).name
+    written: list[Path] = []
+    experiment, bibi = model.experiment, model.bibi
+    bibi_name: str | None = None
+    if bibi is not None:
+        if experiment is not None and experiment.bibi_conf is not None:
+            source_name = experiment.bibi_conf.src
+        elif experiment is not None:
+            source_name = (
+                entry.rsplit(".", 2)[0]
+                if entry.endswith(".exc.yaml")
+                else (entry.rsplit(".", 1)[0])
+            )
+        else:
+            source_name = entry
+        bibi_name = converted_name(source_name, "bibi", to)
+    if experiment is not None:
+        name = converted_name(entry, "exc", to)
+        written.append(_write_experiment(spec, experiment, bibi_name, out_dir / name, to))
+    if bibi is not None and bibi_name is not None:
+        target = out_dir / bibi_name
+        target.parent.mkdir(parents=True, exist_ok=True)
+        if to == "yaml":
+            target.write_text(dump_yaml({"bibi": _plain(bibi)}, _HEADER.format(source=entry)))
+        else:
+            from bibikit.spec.xml_writer import bibi_document
+
+            target.write_bytes(bibi_document(bibi))
+        written.append(target)
+    _copy_other_files(spec, out_dir, written)
+    return written
+
+
+def _write_experiment(
+    spec: Spec, experiment: Experiment, bibi_name: str | None, target: Path, to: Spelling
+) -> Path:
+    if to == "yaml":
+        data = _plain(experiment)
+        if bibi_name is not None:
+            data.setdefault("bibi_conf", {})["src"] = bibi_name
+        target.write_text(
+            dump_yaml({"experiment": data}, _HEADER.format(source=Path(spec.entry).name))
+        )
+    else:
+        from bibikit.spec.xml_writer import exd_document
+
+        target.write_bytes(exd_document(experiment, bibi_name))
+    return target
+
+
+def _copy_other_files(spec: Spec, out_dir: Path, written: list[Path]) -> None:
+    if out_dir.resolve() == spec.root.resolve():
+        return
+    outputs = {p.resolve() for p in written}
+    for f in spec.files:
+        target = out_dir / f.relpath
+        if f.relpath in spec.documents or target.resolve() in outputs:
+            continue
+        target.parent.mkdir(parents=True, exist_ok=True)
+        target.write_bytes(f.data)
+
+
+def check_spelling(to: str) -> Spelling:
+    """``to`` as a spelling, or a usage error."""
+    if to not in ("yaml", "xml"):
+        raise UserError(f"unknown spelling '{to}'", hint="use --to yaml or --to xml", exit_code=2)
+    return to  # type: ignore[return-value]

@@ -1,0 +1,349 @@
+"""Loading a spec: read and parse its files, apply overrides, build the model, run the checks.
+
+One pass collects every problem (parse errors, model errors, cross-reference and file
+checks) as :class:`Diagnostic` s; nothing in the spec is executed.
+"""
+
+from __future__ import annotations
+
+import hashlib
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import yaml
+from pydantic import BaseModel, ValidationError
+
+from bibikit.errors import UserError
+from bibikit.spec.diagnostics import Diagnostic, Location, SpecError, make, sort_key
+from bibikit.spec.files import EscapesRoot, ReadFailure, display_name, read_capped, resolve_ref
+from bibikit.spec.model import SpecModel
+from bibikit.spec.sourcemap import PathKey, SourceMap, dotted
+from bibikit.spec.validation_errors import from_validation_error
+from bibikit.spec.yaml_codec import Parsed, parse_yaml
+
+XML_SUFFIXES = (".exc", ".bibi", ".xml")
+YAML_SUFFIXES = (".yaml", ".yml")
+
+
+@dataclass(frozen=True)
+class SpecFile:
+    """One file of a spec, as attached to recordings.
+
+    Args:
+        relpath: posix path relative to the spec root.
+        sha256: hex digest of ``data``.
+        data: the file's bytes.
+    """
+
+    relpath: str
+    sha256: str
+    data: bytes
+
+
+@dataclass
+class Spec:
+    """A validated spec: the model, its files, warnings, and where each node was written."""
+
+    model: SpecModel
+    root: Path
+    files: list[SpecFile]
+    warnings: list[Diagnostic]
+    source_map: SourceMap
+    entry: str
+    overrides: tuple[str, ...] = ()
+    documents: tuple[str, ...] = ()
+    _paths: dict[int, PathKey] = field(default_factory=dict, repr=False)
+
+    @property
+    def digest(self) -> str:
+        """``sha256:`` over the files sorted by relpath (relpath, NUL, size, NUL, bytes each)."""
+        h = hashlib.sha256()
+        for f in sorted(self.files, key=lambda f: f.relpath):
+            h.update(f.relpath.encode("utf-8") + b"\0" + str(len(f.data)).encode() + b"\0")
+            h.update(f.data)
+        return "sha256:" + h.hexdigest()
+
+    def path_of(self, node: BaseModel) -> PathKey | None:
+        """The model path of a node of :attr:`model` (compared by identity)."""
+        if not self._paths:
+            _index(self.model, (), self._paths)
+        return self._paths.get(id(node))
+
+    def location(self, node: BaseModel | str | Sequence[str | int]) -> Location:
+        """Where a model node (or a path, dotted or as a tuple) was written."""
+        if isinstance(node, BaseModel):
+            path = self.path_of(node) or ()
+        elif isinstance(node, str):
+            path = _parse_dotted(node)
+        else:
+            path = tuple(node)
+        return self.source_map.locate(path, Location(self.entry))
+
+
+def _index(node: Any, path: PathKey, out: dict[int, PathKey]) -> None:
+    if isinstance(node, BaseModel):
+        out[id(node)] = path
+        for name in type(node).model_fields:
+            _index(getattr(node, name), path + (name,), out)
+    elif isinstance(node, list):
+        for i, item in enumerate(node):
+            _index(item, path + (i,), out)
+
+
+def _parse_dotted(text: str) -> PathKey:
+    parts: list[str | int] = []
+    for chunk in text.replace("[", ".[").split("."):
+        if not chunk:
+            continue
+        if chunk.startswith("[") and chunk.endswith("]") and chunk[1:-1].isdigit():
+            parts.append(int(chunk[1:-1]))
+        elif chunk.isdigit():
+            parts.append(int(chunk))
+        else:
+            parts.append(chunk)
+    return tuple(parts)
+
+
+@dataclass
+class _Context:
+    """What loading has gathered so far."""
+
+    root: Path
+    entry: str
+    where: SourceMap = field(default_factory=SourceMap)
+    problems: list[Diagnostic] = field(default_factory=list)
+    files: dict[str, SpecFile] = field(default_factory=dict)
+    documents: list[str] = field(default_factory=list)
+
+    def add_file(self, relpath: str, data: bytes) -> None:
+        self.files.setdefault(relpath, SpecFile(relpath, hashlib.sha256(data).hexdigest(), data))
+
+
+def parse_file(path: Path, shown: str) -> tuple[Parsed, bytes | None]:
+    """Read and parse one spec file (XML or YAML by suffix)."""
+    try:
+        data = read_capped(path)
+    except ReadFailure as failure:
+        return Parsed(None, SourceMap(), [make(Location(shown), "", str(failure))]), None
+    if path.suffix.lower() in YAML_SUFFIXES:
+        try:
+            text = data.decode("utf-8")
+        except UnicodeDecodeError as error:
+            return (
+                Parsed(None, SourceMap(), [make(Location(shown), "", f"not UTF-8: {error}")]),
+                data,
+            )
+        return parse_yaml(text, shown), data
+    from bibikit.spec.xml_reader import parse_xml
+
+    return parse_xml(data, shown), data
+
+
+def _check_suffix(path: Path) -> None:
+    if path.suffix.lower() not in XML_SUFFIXES + YAML_SUFFIXES:
+        raise UserError(
+            f"'{path}' is not a spec file",
+            hint="give an .exc, a .bibi or a YAML (.yaml/.yml) spec",
+            exit_code=2,
+        )
+    if not path.exists():
+        raise UserError(f"'{path}' does not exist", exit_code=2)
+
+
+def collect(path: Path, overrides: Sequence[str] = ()) -> tuple[SpecModel | None, _Context]:
+    """Parse the spec at ``path`` and its BIBI, apply overrides, build the model.
+
+    Returns the model (``None`` when it could not be built) and the loading context with
+    every problem found so far.
+    """
+    path = Path(path)
+    _check_suffix(path)
+    root = path.resolve().parent
+    ctx = _Context(root=root, entry=display_name(path))
+    parsed, raw = parse_file(path, ctx.entry)
+    ctx.problems.extend(parsed.problems)
+    if raw is not None:
+        ctx.add_file(path.resolve().relative_to(root).as_posix(), raw)
+        ctx.documents.append(path.resolve().relative_to(root).as_posix())
+    if parsed.data is None:
+        return None, ctx
+    data = parsed.data
+    if not isinstance(data, dict):
+        ctx.problems.append(
+            make(
+                Location(ctx.entry), "", "a spec must be a mapping with 'experiment' and/or 'bibi'"
+            )
+        )
+        return None, ctx
+    ctx.where.update(parsed.where)
+    _follow_bibi(data, path, ctx)
+    for index, text in enumerate(overrides):
+        _apply_override(data, text, index, ctx)
+    try:
+        model = SpecModel.model_validate(data)
+    except ValidationError as error:
+        ctx.problems.extend(from_validation_error(error, data, ctx.where, Location(ctx.entry)))
+        return None, ctx
+    return model, ctx
+
+
+def _follow_bibi(data: dict[str, Any], path: Path, ctx: _Context) -> None:
+    experiment = data.get("experiment")
+    if not isinstance(experiment, dict):
+        return
+    conf = experiment.get("bibi_conf")
+    src = conf.get("src") if isinstance(conf, dict) else None
+    if not isinstance(src, str):
+        return
+    where = ctx.where.locate(("experiment", "bibi_conf", "src"), Location(ctx.entry))
+    at = "experiment.bibi_conf.src"
+    if "bibi" in data:
+        ctx.problems.append(
+            make(
+                where,
+                at,
+                "the BIBI is given both inline ('bibi') and by reference",
+                "keep one of them",
+            )
+        )
+        return
+    try:
+        resolved = resolve_ref(ctx.root, path.resolve().parent, src)
+    except EscapesRoot as escape:
+        ctx.problems.append(
+            make(
+                where,
+                at,
+                f"reference escapes the spec folder: {escape}",
+                "keep every file of a spec inside the folder of its .exc/.yaml",
+            )
+        )
+        return
+    if not resolved.path.exists():
+        plain_nrp = not (
+            experiment.get("events")
+            or (
+                isinstance(experiment.get("environment"), dict)
+                and experiment["environment"].get("world")
+            )
+        )
+        severity = "warning" if plain_nrp else "error"
+        note = " (an NRP experiment: only its ExD is checked)" if plain_nrp else ""
+        ctx.problems.append(
+            make(where, at, f"BIBI file '{src}' does not exist{note}", severity=severity)
+        )
+        return
+    shown = display_name(resolved.path)
+    parsed, raw = parse_file(resolved.path, shown)
+    ctx.problems.extend(parsed.problems)
+    if raw is not None:
+        ctx.add_file(resolved.relpath, raw)
+        ctx.documents.append(resolved.relpath)
+    if not isinstance(parsed.data, dict):
+        return
+    if "bibi" not in parsed.data or set(parsed.data) - {"bibi"}:
+        ctx.problems.append(make(where, at, f"'{src}' is not a BIBI file"))
+        return
+    data["bibi"] = parsed.data["bibi"]
+    ctx.where.update(parsed.where)
+
+
+def _apply_override(data: dict[str, Any], text: str, index: int, ctx: _Context) -> None:
+    where = Location(f"--set {text}", 1, 1)
+    key, sep, raw = text.partition("=")
+    if not sep or not key.strip():
+        ctx.problems.append(
+            make(where, "", f"override '{text}' is not KEY=VALUE", "e.g. --set experiment.seed=3")
+        )
+        return
+    path = _parse_dotted(key.strip())
+    try:
+        value = yaml.safe_load(raw) if raw.strip() else ""
+    except yaml.YAMLError:
+        value = raw
+    node: Any = data
+    for depth, part in enumerate(path[:-1]):
+        nxt = node[part] if _has(node, part) else None
+        if nxt is None:
+            if isinstance(node, dict) and isinstance(part, str):
+                nxt = {}
+                node[part] = nxt
+            else:
+                ctx.problems.append(
+                    make(where, dotted(path[: depth + 1]), f"override path '{key}' does not exist")
+                )
+                return
+        node = nxt
+    last = path[-1]
+    if (
+        isinstance(node, dict)
+        and isinstance(last, str)
+        or isinstance(node, list)
+        and isinstance(last, int)
+        and 0 <= last < len(node)
+    ):
+        node[last] = value
+    else:
+        ctx.problems.append(make(where, dotted(path), f"override path '{key}' does not exist"))
+        return
+    ctx.where.set(path, where)
+
+
+def _has(node: Any, part: str | int) -> bool:
+    if isinstance(node, dict):
+        return part in node
+    return isinstance(node, list) and isinstance(part, int) and 0 <= part < len(node)
+
+
+def validate(path: Path, overrides: Sequence[str] = ()) -> list[Diagnostic]:
+    """Every problem of the spec at ``path`` (errors and warnings), sorted; never raises for
+    a user's mistake except a usage error (not a spec file: exit code 2)."""
+    model, ctx = collect(path, overrides)
+    if model is not None:
+        from bibikit.spec.checks import check_all
+
+        ctx.problems.extend(check_all(model, ctx))
+    return sorted(_dedupe(ctx.problems), key=sort_key)
+
+
+def _dedupe(problems: list[Diagnostic]) -> list[Diagnostic]:
+    seen: set[Diagnostic] = set()
+    out = []
+    for p in problems:
+        if p not in seen:
+            seen.add(p)
+            out.append(p)
+    return out
+
+
+def load(path: Path, overrides: Sequence[str] = ()) -> Spec:
+    """Load, validate and resolve the spec at ``path``.
+
+    Args:
+        path: an .exc, a .bibi or a YAML spec.
+        overrides: ``dotted.key=VALUE`` strings (VALUE parsed as YAML), applied before
+            validation, e.g. ``experiment.seed=3``.
+
+    Raises:
+        SpecError: with every diagnostic, when there is at least one error.
+    """
+    model, ctx = collect(path, overrides)
+    if model is not None:
+        from bibikit.spec.checks import check_all
+
+        ctx.problems.extend(check_all(model, ctx))
+    problems = sorted(_dedupe(ctx.problems), key=sort_key)
+    if model is None or any(p.severity == "error" for p in problems):
+        raise SpecError(problems)
+    return Spec(
+        model=model,
+        root=ctx.root,
+        files=sorted(ctx.files.values(), key=lambda f: f.relpath),
+        warnings=problems,
+        source_map=ctx.where,
+        entry=ctx.entry,
+        overrides=tuple(overrides),
+        documents=tuple(ctx.documents),
+    )

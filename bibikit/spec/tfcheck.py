@@ -1,0 +1,196 @@
+"""Static checks of NRP Python transfer functions, with ``ast``: the code is never executed.
+
+The NRP's rules (CLE 2.3.2): the kind decorator (``Robot2Neuron``, ``Neuron2Robot``,
+``NeuronMonitor``) is the innermost; the first parameter is ``t``; every other parameter is
+mapped by exactly one ``Map*`` decorator whose key equals the parameter name. Unseeded
+``random`` or ``np.random`` draws make a run irreproducible, so they are warnings.
+"""
+
+from __future__ import annotations
+
+import ast
+import textwrap
+from dataclasses import dataclass
+
+from bibikit.spec.diagnostics import Diagnostic, Location, make
+
+KIND_DECORATORS = ("Robot2Neuron", "Neuron2Robot", "NeuronMonitor")
+MAP_DECORATORS = (
+    "MapSpikeSource",
+    "MapSpikeSink",
+    "MapRobotSubscriber",
+    "MapRobotPublisher",
+    "MapVariable",
+    "MapCSVRecorder",
+)
+
+
+@dataclass(frozen=True)
+class TFSource:
+    """Python code of one transfer function and where its line 1 is.
+
+    Args:
+        code: the Python source.
+        file: file shown in diagnostics.
+        first_line: line of ``file`` where line 1 of ``code`` is (inline code in a BIBI).
+        path: model path of the BIBI element declaring it.
+    """
+
+    code: str
+    file: str
+    first_line: int = 1
+    path: str = ""
+
+
+@dataclass(frozen=True)
+class TFInfo:
+    """What the checks learned: the transfer function names defined in the code."""
+
+    names: tuple[str, ...]
+
+
+def normalise_inline(code: str) -> tuple[str, int]:
+    """Inline BIBI code as the NRP ran it: leading blank lines dropped, dedented.
+
+    Returns the code and how many lines were dropped from the top.
+    """
+    lines = code.split("\n")
+    dropped = 0
+    while lines and not lines[0].strip():
+        lines.pop(0)
+        dropped += 1
+    return textwrap.dedent("\n".join(lines)), dropped
+
+
+def _name(node: ast.expr) -> str | None:
+    """``nrp.MapVariable(...)`` / ``MapVariable(...)`` / ``nrp.Robot2Neuron`` → the name."""
+    if isinstance(node, ast.Call):
+        node = node.func
+    if isinstance(node, ast.Attribute):
+        return node.attr
+    if isinstance(node, ast.Name):
+        return node.id
+    return None
+
+
+def _key(call: ast.expr) -> ast.expr | None:
+    if not isinstance(call, ast.Call):
+        return None
+    for keyword in call.keywords:
+        if keyword.arg in ("key", "parameter_name"):
+            return keyword.value
+    return call.args[0] if call.args else None
+
+
+class _Checker:
+    def __init__(self, source: TFSource):
+        self.source = source
+        self.out: list[Diagnostic] = []
+
+    def at(self, node: ast.AST) -> Location:
+        line = getattr(node, "lineno", 1)
+        column = getattr(node, "col_offset", 0) + 1
+        return Location(self.source.file, self.source.first_line + line - 1, column)
+
+    def error(self, node: ast.AST, message: str, hint: str | None = None) -> None:
+        self.out.append(make(self.at(node), self.source.path, message, hint))
+
+    def warn(self, node: ast.AST, message: str, hint: str | None = None) -> None:
+        self.out.append(make(self.at(node), self.source.path, message, hint, "warning"))
+
+    def function(self, fn: ast.FunctionDef) -> str:
+        decorators = [(d, _name(d)) for d in fn.decorator_list]
+        kinds = [(d, n) for d, n in decorators if n in KIND_DECORATORS]
+        if len(kinds) > 1:
+            self.error(kinds[1][0], f"'{fn.name}' has more than one kind decorator")
+        if kinds and decorators[-1][1] not in KIND_DECORATORS:
+            self.error(
+                kinds[0][0],
+                f"@{kinds[0][1]} of '{fn.name}' must be the innermost decorator",
+                "put it directly above 'def', below every @nrp.Map... decorator",
+            )
+        params = [a.arg for a in fn.args.posonlyargs + fn.args.args]
+        if not params or params[0] != "t":
+            self.error(
+                fn,
+                f"the first parameter of transfer function '{fn.name}' must be 't'",
+                f"def {fn.name}(t, ...): t is the simulation time (s)",
+            )
+        others = params[1:]
+        mapped: dict[str, ast.AST] = {}
+        for node, name in decorators:
+            if name not in MAP_DECORATORS:
+                continue
+            key = _key(node)
+            if not (isinstance(key, ast.Constant) and isinstance(key.value, str)):
+                self.error(node, f"@{name} on '{fn.name}' needs a string key naming a parameter")
+                continue
+            if key.value not in others:
+                self.error(
+                    node,
+                    f"@{name} maps '{key.value}', which is not a parameter of '{fn.name}'",
+                    f"parameters: {', '.join(others) or 'none besides t'}",
+                )
+            elif key.value in mapped:
+                self.error(node, f"parameter '{key.value}' of '{fn.name}' is mapped twice")
+            mapped[key.value] = node
+        for param in others:
+            if param not in mapped:
+                self.error(
+                    fn,
+                    f"parameter '{param}' of '{fn.name}' is not mapped",
+                    f"add @nrp.Map...('{param}', ...) above the function",
+                )
+        return fn.name
+
+    def randomness(self, tree: ast.Module) -> None:
+        for node in ast.walk(tree):
+            hit = None
+            if isinstance(node, (ast.Import, ast.ImportFrom)):
+                names = [a.name for a in node.names]
+                module = getattr(node, "module", None) or ""
+                if {"random", "numpy.random"} & set(names) or module.startswith("random"):
+                    hit = node
+            elif (
+                isinstance(node, ast.Attribute)
+                and node.attr == "random"
+                and isinstance(node.value, ast.Name)
+                and node.value.id in ("np", "numpy")
+            ):
+                hit = node
+            if hit is not None:
+                self.warn(
+                    hit,
+                    "unseeded random draws: runs will not be reproducible",
+                    "draw from a generator seeded from the experiment seed "
+                    "(bibikit.seeding.stream(seed, 'tf.<name>'))",
+                )
+                return
+
+
+def check_tf(source: TFSource) -> tuple[list[Diagnostic], TFInfo]:
+    """Diagnostics for one Python transfer function source, and the TF names it defines."""
+    checker = _Checker(source)
+    try:
+        tree = ast.parse(source.code)
+    except SyntaxError as error:
+        where = Location(
+            source.file, source.first_line + (error.lineno or 1) - 1, error.offset or 1
+        )
+        return [make(where, source.path, f"transfer function does not parse: {error.msg}")], TFInfo(
+            ()
+        )
+    names = []
+    for node in tree.body:
+        if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef)) and any(
+            _name(d) in KIND_DECORATORS + MAP_DECORATORS for d in node.decorator_list
+        ):
+            names.append(checker.function(node))
+    if not names:
+        checker.error(
+            tree,
+            "no transfer function found",
+            "decorate a function with @nrp.Robot2Neuron() or @nrp.Neuron2Robot(...)",
+        )
+    checker.randomness(tree)
+    return checker.out, TFInfo(tuple(names))

@@ -1,0 +1,53 @@
+"""XML namespaces and the NRP element names ↔ model keys (the documented mapping)."""
+
+from __future__ import annotations
+
+from bibikit.spec import model as m
+
+EXD_NS = "http://schemas.humanbrainproject.eu/SP10/2014/ExDConfig"
+BIBI_NS = "http://schemas.humanbrainproject.eu/SP10/2014/BIBI"
+BK_NS = "https://bibikit.dev/ns/1"
+XSI_NS = "http://www.w3.org/2001/XMLSchema-instance"
+XSI_TYPE = f"{{{XSI_NS}}}type"
+
+# ExD element → Experiment field, in the NRP schema's order (the order files are written in).
+NRP_EXD = {
+    "name": "name",
+    "thumbnail": "thumbnail",
+    "description": "description",
+    "tags": "tags",
+    "timeout": "timeout",
+    "configuration": "configurations",
+    "maturity": "maturity",
+    "environmentModel": "environment",
+    "visualModel": "visual_model",
+    "skinModel": "skin_model",
+    "bibiConf": "bibi_conf",
+    "experimentControl": "experiment_control",
+    "experimentEvaluation": "experiment_evaluation",
+    "cameraPose": "camera_pose",
+    "rosLaunch": "ros_launch",
+    "rngSeed": "seed",
+    "physicsEngine": "physics_engine",
+    "gzbridgesettings": "gzbridge_settings",
+    "cloneDate": "clone_date",
+}
+
+# BIBI element → Bibi field.
+NRP_BIBI = {
+    "timestep": "timestep",
+    "brainModel": "brain_model",
+    "bodyModel": "bodies",
+    "mode": "mode",
+    "extRobotController": "ext_robot_controller",
+    "configuration": "configurations",
+    "transferFunction": "transfer_functions",
+}
+
+# bibikit declarative transfer functions: element name (= kind) → model.
+BIBI_TF_KINDS = {
+    "signal": m.SignalTF,
+    "gaussian_encoder": m.GaussianEncoder,
+    "dopamine_rule": m.DopamineRule,
+    "twist_decoder": m.TwistDecoder,
+}

@@ -1,0 +1,140 @@
+"""The YAML spelling: safe parsing with a source map, and writing a model back.
+
+Only YAML's safe subset is read (a SafeLoader subclass; no Python tags). Nodes are composed
+first so every key and value keeps its line and column, then built into plain data.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+import yaml
+
+from bibikit.spec.diagnostics import Diagnostic, Location, make
+from bibikit.spec.sourcemap import PathKey, SourceMap, dotted
+
+MAX_NODES = 200_000
+
+
+class MarkedLoader(yaml.SafeLoader):
+    """The safe loader; composition keeps node marks for the source map."""
+
+
+@dataclass
+class Parsed:
+    """Plain data read from one file, where each node was, and the problems found reading."""
+
+    data: Any
+    where: SourceMap
+    problems: list[Diagnostic] = field(default_factory=list)
+
+
+class _TooLarge(Exception):
+    pass
+
+
+def _mark(file: str, node: yaml.Node) -> Location:
+    return Location(file, node.start_mark.line + 1, node.start_mark.column + 1)
+
+
+def parse_yaml(text: str, file: str) -> Parsed:
+    """Parse YAML ``text`` of ``file`` into plain data with a source map."""
+    where = SourceMap()
+    where.add((), Location(file, 1, 1))
+    try:
+        loader = MarkedLoader(text)
+        try:
+            root = loader.get_single_node()
+        finally:
+            loader.dispose()
+    except yaml.MarkedYAMLError as error:
+        mark = error.problem_mark or error.context_mark
+        at = Location(file, mark.line + 1, mark.column + 1) if mark else Location(file)
+        return Parsed(None, where, [make(at, "", f"YAML syntax: {error.problem or error}")])
+    except yaml.YAMLError as error:
+        return Parsed(None, where, [make(Location(file), "", f"YAML syntax: {error}")])
+    if root is None:
+        return Parsed({}, where)
+    problems: list[Diagnostic] = []
+    counter = [0]
+    constructor = MarkedLoader("")
+    try:
+        data = _build(root, (), file, where, problems, constructor, counter)
+    except _TooLarge:
+        return Parsed(
+            None,
+            where,
+            [
+                make(
+                    Location(file),
+                    "",
+                    f"YAML document expands to more than {MAX_NODES} nodes (alias bomb?)",
+                )
+            ],
+        )
+    return Parsed(data, where, problems)
+
+
+def _build(
+    node: yaml.Node,
+    path: PathKey,
+    file: str,
+    where: SourceMap,
+    problems: list[Diagnostic],
+    constructor: yaml.SafeLoader,
+    counter: list[int],
+) -> Any:
+    counter[0] += 1
+    if counter[0] > MAX_NODES:
+        raise _TooLarge
+    if isinstance(node, yaml.MappingNode):
+        out: dict[Any, Any] = {}
+        for key_node, value_node in node.value:
+            key = _build(key_node, path, file, where, problems, constructor, counter)
+            if not isinstance(key, (str, int, float, bool)) or key is None:
+                problems.append(make(_mark(file, key_node), dotted(path), "keys must be scalars"))
+                continue
+            key = str(key) if not isinstance(key, str) else key
+            if key in out:
+                problems.append(
+                    make(_mark(file, key_node), dotted(path + (key,)), f"duplicate key '{key}'")
+                )
+                continue
+            where.add(path + (key,), _mark(file, key_node))
+            out[key] = _build(
+                value_node, path + (key,), file, where, problems, constructor, counter
+            )
+        return out
+    if isinstance(node, yaml.SequenceNode):
+        items = []
+        for index, item in enumerate(node.value):
+            where.add(path + (index,), _mark(file, item))
+            items.append(_build(item, path + (index,), file, where, problems, constructor, counter))
+        return items
+    try:
+        return constructor.construct_object(node, deep=True)
+    except yaml.YAMLError as error:
+        problems.append(make(_mark(file, node), dotted(path), f"bad YAML value: {error}"))
+        return None
+
+
+class _Dumper(yaml.SafeDumper):
+    """Block style, keys in model order, multi-line strings as literal blocks."""
+
+
+def _str_representer(dumper: yaml.SafeDumper, value: str) -> yaml.ScalarNode:
+    style = "|" if "\n" in value else None
+    return dumper.represent_scalar("tag:yaml.org,2002:str", value, style=style)
+
+
+_Dumper.add_representer(str, _str_representer)
+_Dumper.add_representer(tuple, lambda d, v: d.represent_list(list(v)))
+
+
+def dump_yaml(data: Any, header: str = "") -> str:
+    """YAML text for plain ``data`` (key order kept), with an optional comment header."""
+    body = yaml.dump(
+        data, Dumper=_Dumper, sort_keys=False, allow_unicode=True, default_flow_style=False
+    )
+    return header + body

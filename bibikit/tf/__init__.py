@@ -1,0 +1,13 @@
+"""Transfer functions: the NRP decorator API and its devices, and declarative encoders and
+decoders, between the world's messages and the brain engine. See docs/transfer_functions.md.
+"""
+
+from __future__ import annotations
+
+from bibikit.tf.errors import TransferFunctionError
+from bibikit.tf.host import DECLARATIVE_KINDS, MODES, TFHost
+from bibikit.tf.monitor import SCHEMAS as MONITOR_SCHEMAS
+from bibikit.tf.topics import Topic
+
+__all__ = ["DECLARATIVE_KINDS", "MODES", "MONITOR_SCHEMAS", "TFHost", "Topic",
+           "TransferFunctionError"]

@@ -1,0 +1,35 @@
+"""Poisson spike trains on the brain's time grid, drawn by bibikit so every engine gets the
+same input.
+
+A homogeneous Poisson process of rate r over n steps of width dt has a Poisson(r·n·dt) number
+of spikes placed independently and uniformly: drawing the count, then the steps, gives the
+same process as NEST's per-step Poisson draws (several spikes may share a step) with far
+fewer random numbers.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+
+def poisson_trains(
+    rng: np.random.Generator, rates_hz: np.ndarray, start_step: int, n_steps: int,
+    resolution_ms: float,
+) -> list[np.ndarray]:
+    """One train (sorted int64 absolute steps in (start_step, start_step + n_steps]) per rate:
+    as for NEST's spike_generator, a spike at step k is emitted at k·resolution, the end of
+    step k, so a period starting at ``start_step`` holds steps start_step + 1 ... + n_steps.
+
+    Args:
+        rng: the device's stream (``brain.input.<device>``).
+        rates_hz: rate of each channel (Hz); negative rates count as 0.
+        start_step: first step of the period.
+        n_steps: steps in the period.
+        resolution_ms: step width (ms).
+    """
+    rates = np.clip(np.asarray(rates_hz, dtype=np.float64), 0.0, None)
+    counts = rng.poisson(rates * (n_steps * resolution_ms / 1000.0))
+    steps = rng.integers(1, n_steps + 1, size=int(counts.sum()), dtype=np.int64) + start_step
+    channel = np.repeat(np.arange(len(rates)), counts)
+    order = np.lexsort((steps, channel))
+    return np.split(steps[order], np.cumsum(counts)[:-1])

@@ -1,0 +1,160 @@
+"""Actuators: commands on a topic become pybullet joint motors with explicit torque limits.
+
+Every motor call passes ``force=`` (pybullet's default is an ideal 100000 N·m servo and URDF
+effort limits are not enforced). Velocity commands are held by pybullet between periods;
+torque commands are re-applied before every physics substep (pybullet clears them after each).
+"""
+
+from __future__ import annotations
+
+import math
+
+import pybullet as p
+
+from bibikit.msgs.geometry import Twist
+from bibikit.msgs.sensor import JointState
+from bibikit.msgs.std import Float64
+from bibikit.world.body import Body
+from bibikit.world.errors import WorldError, check_positive
+from bibikit.world.kinematics import wheel_speeds
+from bibikit.world.plan import DiffDrivePlan, JointMotorPlan
+
+
+def _finite(value: object, what: str, topic: str) -> float:
+    try:
+        number = float(value)  # type: ignore[arg-type]
+    except (TypeError, ValueError):
+        raise WorldError(f"{what} on {topic} must be a number, got {value!r}") from None
+    if not math.isfinite(number):
+        raise WorldError(f"{what} on {topic} must be finite, got {number}")
+    return number
+
+
+class DiffDrive:
+    """Two wheel velocity motors driven from a Twist (``linear.x`` m/s, ``angular.z`` rad/s)."""
+
+    def __init__(self, plan: DiffDrivePlan, body: Body):
+        self.plan = plan
+        self.topic = plan.topic
+        self._body = body
+        check_positive(plan.wheel_radius, "diff_drive wheel_radius (m)", plan.where)
+        check_positive(plan.wheel_separation, "diff_drive wheel_separation (m)", plan.where)
+        check_positive(plan.max_torque, "diff_drive max_torque (N·m)", plan.where, allow_zero=True)
+        if plan.max_wheel_speed is not None:
+            check_positive(plan.max_wheel_speed, "diff_drive max_wheel_speed (rad/s)", plan.where)
+        self._left = body.joint(plan.left_joint, "diff_drive left_joint", plan.where)
+        self._right = body.joint(plan.right_joint, "diff_drive right_joint", plan.where)
+        self.targets = (0.0, 0.0)
+        self.zero()
+
+    def apply(self, message: object) -> None:
+        """Set the wheel targets from a ``geometry_msgs.Twist``."""
+        if not isinstance(message, Twist):
+            raise WorldError(
+                f"{self.topic} takes a geometry_msgs.msg.Twist, got {type(message).__name__}"
+            )
+        v = _finite(message.linear.x, "linear.x", self.topic)
+        w = _finite(message.angular.z, "angular.z", self.topic)
+        left, right = wheel_speeds(v, w, self.plan.wheel_radius, self.plan.wheel_separation)
+        limit = self.plan.max_wheel_speed
+        if limit is not None:
+            left, right = max(-limit, min(limit, left)), max(-limit, min(limit, right))
+        self._drive(left, right)
+
+    def zero(self) -> None:
+        """Command both wheels to stand still (the motors then brake with ``max_torque``)."""
+        self._drive(0.0, 0.0)
+
+    def before_substep(self) -> None:
+        """Nothing to re-apply: velocity motors keep their target."""
+
+    def _drive(self, left: float, right: float) -> None:
+        self.targets = (left, right)
+        p.setJointMotorControlArray(
+            self._body.id,
+            [self._left, self._right],
+            p.VELOCITY_CONTROL,
+            targetVelocities=[left, right],
+            forces=[self.plan.max_torque, self.plan.max_torque],
+            physicsClientId=self._body.client,
+        )
+
+
+class JointMotors:
+    """Velocity or torque commands for named joints, from Float64 (one joint) or JointState."""
+
+    def __init__(self, plan: JointMotorPlan, body: Body, commanded_torques: dict[int, float]):
+        self.plan = plan
+        self.topic = plan.topic
+        self._body = body
+        check_positive(plan.max_torque, "joint motor max_torque (N·m)", plan.where, allow_zero=True)
+        self._names = list(plan.joints)
+        self._indices = [body.joint(n, "joint motor joint", plan.where) for n in plan.joints]
+        self._commands = [0.0] * len(self._indices)
+        self._torques = commanded_torques
+        self.zero()
+
+    def apply(self, message: object) -> None:
+        """Set the commands: ``Float64.data`` for a single joint, or a ``JointState`` naming
+        joints with their ``velocity`` (velocity mode) or ``effort`` (torque mode)."""
+        if isinstance(message, Float64) and len(self._indices) == 1:
+            self._commands[0] = _finite(message.data, "data", self.topic)
+        elif isinstance(message, JointState):
+            values = message.velocity if self.plan.mode == "velocity" else message.effort
+            field_name = "velocity" if self.plan.mode == "velocity" else "effort"
+            if len(values) != len(message.name):
+                raise WorldError(
+                    f"JointState on {self.topic} has {len(message.name)} names and "
+                    f"{len(values)} {field_name} values"
+                )
+            for name, value in zip(message.name, values, strict=True):
+                if name not in self._names:
+                    raise WorldError(
+                        f"JointState on {self.topic} names joint '{name}', which this "
+                        "actuator does not drive",
+                        hint=f"its joints: {', '.join(self._names)}",
+                    )
+                self._commands[self._names.index(name)] = _finite(value, name, self.topic)
+        else:
+            expected = "std_msgs.msg.Float64 or " if len(self._indices) == 1 else ""
+            raise WorldError(
+                f"{self.topic} takes a {expected}sensor_msgs.msg.JointState, "
+                f"got {type(message).__name__}"
+            )
+        if self.plan.mode == "velocity":
+            self._set_velocities()
+
+    def zero(self) -> None:
+        """Zero every command (velocity mode: hold still with ``max_torque``; torque: none)."""
+        self._commands = [0.0] * len(self._indices)
+        if self.plan.mode == "velocity":
+            self._set_velocities()
+        else:
+            for index in self._indices:
+                self._torques[index] = 0.0
+
+    def before_substep(self) -> None:
+        """Re-apply the torque commands, clipped to ±max_torque (torque mode only)."""
+        if self.plan.mode != "torque":
+            return
+        limit = self.plan.max_torque
+        forces = [max(-limit, min(limit, c)) for c in self._commands]
+        for index, force in zip(self._indices, forces, strict=True):
+            self._torques[index] = force
+        p.setJointMotorControlArray(
+            self._body.id,
+            self._indices,
+            p.TORQUE_CONTROL,
+            forces=forces,
+            physicsClientId=self._body.client,
+        )
+
+    def _set_velocities(self) -> None:
+        p.setJointMotorControlArray(
+            self._body.id,
+            self._indices,
+            p.VELOCITY_CONTROL,
+            targetVelocities=list(self._commands),
+            forces=[self.plan.max_torque] * len(self._indices),
+            physicsClientId=self._body.client,
+        )

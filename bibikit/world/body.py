@@ -1,0 +1,187 @@
+"""The robot body in pybullet: loading a model file, naming its links and joints, reading
+link frames, placing it at a pose.
+
+pybullet reports a base's centre-of-mass frame and takes one in
+``resetBasePositionAndOrientation``; this module converts to and from the model's link frame
+(the URDF/SDF link origin), which is what spawn poses and pose sensors mean.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from difflib import get_close_matches
+
+import numpy as np
+import pybullet as p
+
+from bibikit.world.errors import WorldError
+from bibikit.world.plan import RobotPlan
+from bibikit.world.rotation import (
+    matrix_from_quaternion,
+    quaternion_conjugate,
+    quaternion_multiply,
+)
+
+BASE = -1  # pybullet's link index of the base
+
+_URDF_FLAGS = p.URDF_USE_INERTIA_FROM_FILE | p.URDF_USE_IMPLICIT_CYLINDER
+_MOVABLE_JOINTS = (p.JOINT_REVOLUTE, p.JOINT_PRISMATIC)
+
+
+@dataclass(frozen=True)
+class LinkFrame:
+    """A link's state in the world frame.
+
+    Args:
+        position: link-frame origin (m).
+        orientation: link-frame quaternion (x, y, z, w), body → world.
+        com_position: centre of mass (m).
+        linear_velocity: of the centre of mass (m/s).
+        angular_velocity: (rad/s).
+    """
+
+    position: np.ndarray
+    orientation: tuple[float, ...]
+    com_position: np.ndarray
+    linear_velocity: np.ndarray
+    angular_velocity: np.ndarray
+
+
+def _where(plan: RobotPlan) -> str:
+    return f" (defined at {plan.where})" if plan.where else ""
+
+
+def load_model(plan: RobotPlan, client: int) -> int:
+    """Load the robot file into ``client`` and return its body id.
+
+    URDF is loaded with inertias from the file and implicit cylinders; SDF and MJCF must hold
+    exactly one model.
+    """
+    path = plan.model
+    if not path.is_file():
+        raise WorldError(
+            f"robot model {path} does not exist{_where(plan)}",
+            hint="give the path of a .urdf, .sdf or .xml (MJCF) file, relative to the spec",
+        )
+    suffix = path.suffix.lower()
+    try:
+        if suffix == ".urdf":
+            return p.loadURDF(str(path), flags=_URDF_FLAGS, physicsClientId=client)
+        if suffix == ".sdf":
+            bodies = p.loadSDF(str(path), physicsClientId=client)
+        elif suffix in (".xml", ".mjcf"):
+            bodies = p.loadMJCF(str(path), physicsClientId=client)
+        else:
+            raise WorldError(
+                f"robot model {path} has an unknown format '{suffix}'{_where(plan)}",
+                hint="use a .urdf, .sdf or .xml (MJCF) file",
+            )
+    except p.error as error:
+        raise WorldError(
+            f"pybullet could not load the robot model {path}: {error}{_where(plan)}",
+            hint="check that the file is well-formed; pybullet's messages above name the element",
+        ) from None
+    if len(bodies) != 1:
+        raise WorldError(
+            f"robot model {path} holds {len(bodies)} bodies, expected one model{_where(plan)}",
+            hint="keep only the robot in the model file; the world builds ground and walls",
+        )
+    return bodies[0]
+
+
+class Body:
+    """A loaded robot: name lookups and frame conversions for one pybullet body."""
+
+    def __init__(self, body_id: int, client: int, plan: RobotPlan):
+        self.id = body_id
+        self.client = client
+        self.plan = plan
+        base_name = p.getBodyInfo(body_id, physicsClientId=client)[0].decode()
+        self.links: dict[str, int] = {base_name: BASE}
+        self.joints: dict[str, int] = {}
+        self.movable_joints: list[int] = []
+        for index in range(p.getNumJoints(body_id, physicsClientId=client)):
+            info = p.getJointInfo(body_id, index, physicsClientId=client)
+            self.joints[info[1].decode()] = index
+            self.links[info[12].decode()] = index
+            if info[2] in _MOVABLE_JOINTS:
+                self.movable_joints.append(index)
+        self.all_joints = list(range(len(self.joints)))
+        self._inertial = {
+            link: p.getDynamicsInfo(body_id, link, physicsClientId=client)[3:5]
+            for link in (BASE, *self.all_joints)
+        }
+        self.base_link = self.link(plan.base_link or base_name, "base_link", plan.where)
+
+    def link(self, name: str, field_name: str, where: str = "") -> int:
+        """The link index of ``name``; a WorldError naming the valid links otherwise."""
+        if name in self.links:
+            return self.links[name]
+        raise WorldError(
+            f"{field_name} '{name}' is not a link of {self.plan.model.name}"
+            + (f" (defined at {where})" if where else ""),
+            hint=_choices(name, self.links),
+        )
+
+    def joint(self, name: str, field_name: str, where: str = "") -> int:
+        """The joint index of ``name``; a WorldError naming the valid joints otherwise."""
+        if name in self.joints:
+            return self.joints[name]
+        raise WorldError(
+            f"{field_name} '{name}' is not a joint of {self.plan.model.name}"
+            + (f" (defined at {where})" if where else ""),
+            hint=_choices(name, self.joints),
+        )
+
+    def frame(self, link: int) -> LinkFrame:
+        """The world-frame state of ``link`` (link frame, centre of mass, velocities)."""
+        c = self.client
+        if link == BASE:
+            com, com_orn = p.getBasePositionAndOrientation(self.id, physicsClientId=c)
+            lin, ang = p.getBaseVelocity(self.id, physicsClientId=c)
+            local_pos, local_orn = self._inertial[BASE]
+            orn = quaternion_multiply(com_orn, quaternion_conjugate(local_orn))
+            com_arr = np.array(com)
+            origin = com_arr - matrix_from_quaternion(orn) @ np.array(local_pos)
+            return LinkFrame(origin, orn, com_arr, np.array(lin), np.array(ang))
+        state = p.getLinkState(
+            self.id, link, computeLinkVelocity=1, computeForwardKinematics=1, physicsClientId=c
+        )
+        return LinkFrame(
+            np.array(state[4]),
+            tuple(state[5]),
+            np.array(state[0]),
+            np.array(state[6]),
+            np.array(state[7]),
+        )
+
+    def place_base(self, position: tuple[float, float, float], orientation: tuple[float, ...]):
+        """Put the base's link frame at ``position`` (m) with ``orientation``, at rest."""
+        local_pos, local_orn = self._inertial[BASE]
+        com = np.array(position) + matrix_from_quaternion(orientation) @ np.array(local_pos)
+        com_orn = quaternion_multiply(orientation, local_orn)
+        p.resetBasePositionAndOrientation(
+            self.id, com.tolist(), com_orn, physicsClientId=self.client
+        )
+        p.resetBaseVelocity(self.id, [0.0, 0.0, 0.0], [0.0, 0.0, 0.0], physicsClientId=self.client)
+        for joint in self.all_joints:
+            p.resetJointState(self.id, joint, 0.0, 0.0, physicsClientId=self.client)
+
+    def state(self) -> np.ndarray:
+        """Base COM pose and velocities, then every joint's position and velocity (float64)."""
+        c = self.client
+        pos, orn = p.getBasePositionAndOrientation(self.id, physicsClientId=c)
+        lin, ang = p.getBaseVelocity(self.id, physicsClientId=c)
+        joints = (
+            p.getJointStates(self.id, self.all_joints, physicsClientId=c) if self.joints else []
+        )
+        values = [*pos, *orn, *lin, *ang]
+        for joint_state in joints:
+            values.extend(joint_state[:2])
+        return np.array(values, dtype=np.float64)
+
+
+def _choices(name: str, valid: dict[str, int]) -> str:
+    close = get_close_matches(name, list(valid), n=1)
+    listing = ", ".join(sorted(valid))
+    return (f"did you mean '{close[0]}'? " if close else "") + f"valid names: {listing}"

@@ -1,0 +1,214 @@
+"""The frozen world plan: everything the pybullet world needs, filled from the spec.
+
+The runtime builds one :class:`WorldPlan` from the validated spec and hands it to
+:class:`bibikit.world.world.World`. Units are SI (m, s, rad, N, N·m) except ``physics_step_ms``;
+times inside the world are integer nanoseconds (``bibikit.simtime``). Each node may carry a
+``where`` ("spec.yaml:22:5") that the world quotes when something defined there goes wrong.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Literal
+
+
+@dataclass(frozen=True)
+class ArenaPlan:
+    """Four walls enclosing the terrain, centred on the origin.
+
+    Args:
+        half_extent: distance from the origin to each wall's inner face (m).
+        height: wall height (m).
+        thickness: wall thickness (m).
+    """
+
+    half_extent: float = 2.0
+    height: float = 0.3
+    thickness: float = 0.05
+
+
+@dataclass(frozen=True)
+class PosePlan:
+    """A spawn pose, as the NRP's ``robotPose``: the model frame in the world (m, rad)."""
+
+    x: float = 0.0
+    y: float = 0.0
+    z: float = 0.0
+    roll: float = 0.0
+    pitch: float = 0.0
+    yaw: float = 0.0
+
+
+@dataclass(frozen=True)
+class RobotPlan:
+    """The robot model and where it starts.
+
+    Args:
+        model: path of a URDF (``.urdf``), SDF (``.sdf``) or MJCF (``.xml``, ``.mjcf``) file.
+        base_link: the link whose pose the pose sensor reports and falls are judged by;
+            ``""`` means the model's root link.
+        pose: spawn pose of the model's root link (its link frame, not its centre of mass).
+    """
+
+    model: Path
+    base_link: str = ""
+    pose: PosePlan = field(default_factory=PosePlan)
+    where: str = ""
+
+
+@dataclass(frozen=True)
+class ImuNoise:
+    """Standard deviations of zero-mean Gaussian noise added to each IMU reading.
+
+    Args:
+        orientation: on roll, pitch and yaw (rad); the quaternion is rebuilt from them.
+        angular_velocity: on each body-frame rate (rad/s).
+        linear_acceleration: on each body-frame acceleration (m/s²).
+    """
+
+    orientation: float = 0.0
+    angular_velocity: float = 0.0
+    linear_acceleration: float = 0.0
+
+
+@dataclass(frozen=True)
+class ImuPlan:
+    """An IMU fixed to ``link``: orientation, body-frame rates, specific force (gravity in)."""
+
+    name: str = "imu"
+    link: str = "chassis"
+    topic: str = "/robot/imu_data"
+    noise: ImuNoise = field(default_factory=ImuNoise)
+    where: str = ""
+
+
+@dataclass(frozen=True)
+class JointStatesPlan:
+    """Positions (rad), velocities (rad/s) and applied motor efforts (N·m) of ``joints``."""
+
+    topic: str = "/robot/joint_states"
+    joints: tuple[str, ...] = ()
+    where: str = ""
+
+
+@dataclass(frozen=True)
+class BasePosePlan:
+    """The base link's pose in the world (its link frame; m and a quaternion)."""
+
+    topic: str = "/robot/pose"
+    where: str = ""
+
+
+@dataclass(frozen=True)
+class DiffDrivePlan:
+    """Differential drive: a Twist (``linear.x`` m/s, ``angular.z`` rad/s) becomes two wheel
+    velocity targets driven by velocity motors limited to ``max_torque``.
+
+    Args:
+        left_joint: joint of the left (+y) wheel; + velocity rolls the robot forward (+x).
+        right_joint: joint of the right (−y) wheel.
+        wheel_radius: r (m).
+        wheel_separation: track L between the wheels' contact points (m).
+        max_torque: torque limit of each wheel motor (N·m).
+        max_wheel_speed: optional clip of each wheel's velocity target (rad/s).
+    """
+
+    left_joint: str
+    right_joint: str
+    wheel_radius: float
+    wheel_separation: float
+    max_torque: float
+    topic: str = "/robot/cmd_vel"
+    max_wheel_speed: float | None = None
+    where: str = ""
+
+
+@dataclass(frozen=True)
+class JointMotorPlan:
+    """Velocity (rad/s) or torque (N·m) commands for ``joints``.
+
+    Commands arrive as ``std_msgs.Float64`` (one joint) or ``sensor_msgs.JointState`` (named
+    joints; its ``velocity`` or ``effort`` field).
+
+    Args:
+        mode: ``"velocity"`` (velocity motor limited to ``max_torque``) or ``"torque"``
+            (the command is the torque, clipped to ``±max_torque``).
+    """
+
+    topic: str
+    joints: tuple[str, ...]
+    mode: Literal["velocity", "torque"]
+    max_torque: float
+    where: str = ""
+
+
+@dataclass(frozen=True)
+class FallPlan:
+    """A fall: |angle| of the base beyond ``threshold``; optionally a reset of the robot.
+
+    Args:
+        angle: ``"pitch"`` (about the body y axis) or ``"roll"`` (about x).
+        threshold: fall angle (rad).
+        reset: put the robot back at its spawn pose after a fall (NRP RESET_ROBOT_POSE).
+        reset_tilt: the reset pose is tilted by U(−reset_tilt, reset_tilt) (rad) about the
+            same axis, drawn from the world's seeded stream ``world.reset``.
+    """
+
+    angle: Literal["pitch", "roll"] = "pitch"
+    threshold: float = 0.5
+    reset: bool = True
+    reset_tilt: float = 0.0
+    where: str = ""
+
+
+@dataclass(frozen=True)
+class PushPlan:
+    """A force on ``link`` at its centre of mass, in the world frame.
+
+    Args:
+        at: start time (s of simulated time).
+        duration: how long the force acts (s).
+        force: (fx, fy, fz) in N, world frame.
+        link: the link pushed.
+        repeat: optional period (s): the push recurs at ``at + k·repeat``.
+    """
+
+    at: float
+    duration: float
+    force: tuple[float, float, float]
+    link: str
+    repeat: float | None = None
+    where: str = ""
+
+
+@dataclass(frozen=True)
+class WorldPlan:
+    """Everything the world builds: physics settings, terrain, robot, ports and events.
+
+    Args:
+        robot: the robot model and spawn pose.
+        physics_step_ms: physics substep (ms); every control period must be a multiple of it.
+        gravity: (m/s²) in the world frame.
+        solver_iterations: pybullet constraint-solver iterations per step.
+        ground_friction: lateral friction coefficient of the ground (Bullet multiplies it
+            with each link's own coefficient).
+        arena: optional four walls.
+        imus, joint_states, base_poses: sensors, each on its own topic.
+        diff_drives, joint_motors: actuators, each listening on its own topic.
+        falls, pushes: events.
+    """
+
+    robot: RobotPlan
+    physics_step_ms: float = 4.0
+    gravity: tuple[float, float, float] = (0.0, 0.0, -9.81)
+    solver_iterations: int = 50
+    ground_friction: float = 1.0
+    arena: ArenaPlan | None = None
+    imus: tuple[ImuPlan, ...] = ()
+    joint_states: tuple[JointStatesPlan, ...] = ()
+    base_poses: tuple[BasePosePlan, ...] = ()
+    diff_drives: tuple[DiffDrivePlan, ...] = ()
+    joint_motors: tuple[JointMotorPlan, ...] = ()
+    falls: tuple[FallPlan, ...] = ()
+    pushes: tuple[PushPlan, ...] = ()

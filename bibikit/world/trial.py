@@ -1,0 +1,163 @@
+"""A closed-loop trial of a balancing controller on the reference robot, and its scores.
+
+Runs the loop the NRP ran (advance one period, read sensors, compute, apply, check events)
+with a controller from ``bibikit.world.baseline`` and measures what tells balancing from a
+lucky limit cycle: falls, pitch RMS and gyro RMS. ``python -m bibikit.world.trial`` prints the
+baseline's scores as JSON (docs/world.md quotes them).
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import json
+import math
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Protocol
+
+from bibikit.msgs.geometry import Twist
+from bibikit.msgs.sensor import Imu
+from bibikit.simtime import NS_PER_S, s_to_ns
+from bibikit.world.baseline import PDBalancer
+from bibikit.world.plan import (
+    FallPlan,
+    ImuNoise,
+    ImuPlan,
+    PosePlan,
+    PushPlan,
+    RobotPlan,
+    WorldPlan,
+)
+from bibikit.world.reference import WHEEL_RADIUS_M, balancer_model, balancer_plan
+from bibikit.world.world import World
+
+IMU_TOPIC = "/robot/imu_data"
+CMD_TOPIC = "/robot/cmd_vel"
+
+
+class Controller(Protocol):
+    """What a trial drives: one command per period from the IMU reading."""
+
+    def reset(self) -> None: ...
+
+    def step(self, imu: Imu) -> Twist: ...
+
+
+@dataclass(frozen=True)
+class TrialResult:
+    """Scores of one trial (rad, rad/s; RMS over the periods after ``settle_s``)."""
+
+    duration_s: float
+    falls: int
+    first_fall_s: float | None
+    pitch_rms: float
+    gyro_rms: float
+    max_abs_pitch: float
+    pushes: int
+
+
+def pushed_plan(
+    push_force_n: float, every_s: float, tilt: float, noise: bool, model: Path | None = None
+) -> WorldPlan:
+    """The reference plan with pushes on the top mass and, optionally, the IMU noise of the
+    learning design (σ 0.002 rad, 0.02 rad/s) and another model file."""
+    pushes = ()
+    if push_force_n:
+        pushes = (
+            PushPlan(
+                at=every_s,
+                duration=0.1,
+                force=(push_force_n, 0.0, 0.0),
+                link="top_mass",
+                repeat=every_s,
+            ),
+        )
+    imu_noise = ImuNoise(orientation=0.002, angular_velocity=0.02) if noise else ImuNoise()
+    return balancer_plan(
+        robot=RobotPlan(model=model or balancer_model(), pose=PosePlan(z=WHEEL_RADIUS_M)),
+        pushes=pushes,
+        imus=(ImuPlan(name="imu", link="chassis", noise=imu_noise),),
+        falls=(FallPlan(threshold=0.5, reset=True, reset_tilt=tilt),),
+    )
+
+
+def run_trial(
+    controller: Controller,
+    *,
+    duration_s: float,
+    seed: int = 0,
+    period_ms: int = 20,
+    initial_tilt: float = 0.0,
+    push_force_n: float = 0.0,
+    push_every_s: float = 10.0,
+    noise: bool = False,
+    settle_s: float = 1.0,
+    stop_at_first_fall: bool = False,
+    model: Path | None = None,
+) -> TrialResult:
+    """Run ``controller`` on the balancer for ``duration_s`` s and score it."""
+    plan = pushed_plan(push_force_n, push_every_s, initial_tilt, noise, model)
+    period_ns = period_ms * 1_000_000
+    falls = pushes = 0
+    first_fall: float | None = None
+    squares_pitch = squares_gyro = 0.0
+    samples = 0
+    max_pitch = 0.0
+    with World(plan, seed=seed) as world:
+        world.reset_robot(tilt=initial_tilt)
+        controller.reset()
+        for _ in range(s_to_ns(duration_s) // period_ns):
+            imu = world.sensor_messages()[IMU_TOPIC]
+            world.apply(CMD_TOPIC, controller.step(imu))
+            world.advance(period_ns)
+            now = world.time_ns
+            pitch, rate = world.base_euler()[1], world.base_rates()[1]
+            if now >= s_to_ns(settle_s):
+                squares_pitch += pitch * pitch
+                squares_gyro += rate * rate
+                samples += 1
+                max_pitch = max(max_pitch, abs(pitch))
+            for event in world.check_events(now):
+                if event.kind == "fall":
+                    falls += 1
+                    first_fall = first_fall if first_fall is not None else now / NS_PER_S
+                elif event.kind == "reset":
+                    controller.reset()
+                elif event.kind == "push_start":
+                    pushes += 1
+            if stop_at_first_fall and falls:
+                break
+    return TrialResult(
+        duration_s=duration_s,
+        falls=falls,
+        first_fall_s=first_fall,
+        pitch_rms=math.sqrt(squares_pitch / samples) if samples else math.nan,
+        gyro_rms=math.sqrt(squares_gyro / samples) if samples else math.nan,
+        max_abs_pitch=max_pitch,
+        pushes=pushes,
+    )
+
+
+def main() -> None:
+    """Print the PD baseline's scores for a pushed, noisy 60 s trial as one JSON line."""
+    parser = argparse.ArgumentParser(description=__doc__)
+    parser.add_argument("--duration", type=float, default=60.0, help="simulated s")
+    parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--push", type=float, default=2.0, help="push force at the top (N)")
+    parser.add_argument("--tilt", type=float, default=0.1, help="initial tilt (rad)")
+    parser.add_argument("--noise", action="store_true", help="IMU noise of the learning design")
+    args = parser.parse_args()
+    result = run_trial(
+        PDBalancer(),
+        duration_s=args.duration,
+        seed=args.seed,
+        initial_tilt=args.tilt,
+        push_force_n=args.push,
+        noise=args.noise,
+    )
+    print(json.dumps(dataclasses.asdict(result)))
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,359 @@
+"""The pybullet world of one experiment: build from a plan, step, sense, actuate, report events.
+
+One ``World`` owns one pybullet client (DIRECT unless ``gui=True``), never the global default.
+Its lifecycle is small: build (in the constructor), ``advance`` one control period at a time,
+``sensor_messages`` / ``apply`` between periods, ``check_events`` after each period, and
+``close``. Same plan, seed and command sequence give bit-identical states (pybullet DIRECT is
+deterministic; creation order is fixed: ground, walls, robot).
+"""
+
+from __future__ import annotations
+
+import hashlib
+from difflib import get_close_matches
+from typing import Any, Self
+
+import numpy as np
+import pybullet as p
+
+from bibikit.seeding import check_seed, stream
+from bibikit.simtime import NS_PER_S, ms_to_ns, steps_per
+from bibikit.world.actuators import DiffDrive, JointMotors
+from bibikit.world.body import BASE, Body, load_model
+from bibikit.world.errors import WorldError, check_positive
+from bibikit.world.events import Event, PushSchedule
+from bibikit.world.plan import PushPlan, WorldPlan
+from bibikit.world.rotation import (
+    euler_from_quaternion,
+    matrix_from_quaternion,
+    quaternion_from_euler,
+)
+from bibikit.world.sensors import BasePoseSensor, ImuSensor, JointStatesSensor
+
+MAX_POSITION_M = 1.0e3
+MAX_SPEED_M_S = 1.0e2
+MAX_RATE_RAD_S = 1.0e4
+
+
+def _physics_step_ns(step_ms: float) -> int:
+    """The physics step in ns; a WorldError unless it is a positive whole number of ns."""
+    try:
+        step_ns = ms_to_ns(step_ms)
+    except ValueError:
+        step_ns = 0
+    if step_ns <= 0:
+        raise WorldError(
+            f"physics_step must be a positive whole number of nanoseconds, got {step_ms} ms",
+            hint="use e.g. 1, 2 or 4 ms",
+        )
+    return step_ns
+
+
+class World:
+    """A headless, deterministic pybullet world built from a :class:`WorldPlan`.
+
+    Args:
+        plan: the world to build.
+        seed: the experiment seed; noise and reset tilts come from its ``world.*`` streams.
+        gui: open pybullet's GUI instead of the headless DIRECT mode.
+    """
+
+    def __init__(self, plan: WorldPlan, *, seed: int, gui: bool = False):
+        self.plan = plan
+        self.seed = check_seed(seed)
+        self.step_ns = _physics_step_ns(plan.physics_step_ms)
+        if plan.solver_iterations < 1:
+            raise WorldError(f"solver_iterations must be at least 1, got {plan.solver_iterations}")
+        self._client: int | None = p.connect(p.GUI if gui else p.DIRECT)
+        if self._client < 0:
+            self._client = None
+            raise WorldError("pybullet could not open a GUI window", hint="run without --gui")
+        try:
+            self._build()
+        except BaseException:
+            self.close()
+            raise
+
+    # -- lifecycle -------------------------------------------------------------------------
+
+    def _build(self) -> None:
+        """Create everything from the plan in a fixed order, with fresh seeded streams."""
+        c = self.client
+        plan = self.plan
+        p.resetSimulation(physicsClientId=c)
+        p.setGravity(*plan.gravity, physicsClientId=c)
+        p.setPhysicsEngineParameter(
+            fixedTimeStep=self.step_ns / NS_PER_S,
+            numSolverIterations=plan.solver_iterations,
+            numSubSteps=0,
+            physicsClientId=c,
+        )
+        self._build_terrain()
+        self.body = Body(load_model(plan.robot, c), c, plan.robot)
+        for link in (BASE, *self.body.all_joints):
+            p.changeDynamics(
+                self.body.id, link, linearDamping=0.0, angularDamping=0.0, physicsClientId=c
+            )
+        for joint in self.body.movable_joints:  # free every joint of pybullet's default motor
+            p.setJointMotorControl2(
+                self.body.id, joint, p.VELOCITY_CONTROL, force=0.0, physicsClientId=c
+            )
+        gravity = np.array(plan.gravity, dtype=np.float64)
+        step_s = self.step_ns / NS_PER_S
+        self._commanded_torques: dict[int, float] = {}
+        self.imus = [ImuSensor(s, self.body, gravity, step_s, self.seed) for s in plan.imus]
+        self._sensors: list[Any] = [
+            *self.imus,
+            *(JointStatesSensor(s, self.body, self._commanded_torques) for s in plan.joint_states),
+            *(BasePoseSensor(s, self.body) for s in plan.base_poses),
+        ]
+        self._actuators: dict[str, DiffDrive | JointMotors] = {}
+        for actuator in [
+            *(DiffDrive(a, self.body) for a in plan.diff_drives),
+            *(JointMotors(a, self.body, self._commanded_torques) for a in plan.joint_motors),
+        ]:
+            if actuator.topic in self._actuators:
+                raise WorldError(
+                    f"two actuators listen on {actuator.topic}"
+                    + (f" (defined at {actuator.plan.where})" if actuator.plan.where else ""),
+                    hint="give each actuator its own topic",
+                )
+            self._actuators[actuator.topic] = actuator
+        self._check_topics()
+        for fall in plan.falls:
+            check_positive(fall.threshold, f"fall threshold on {fall.angle} (rad)", fall.where)
+            check_positive(fall.reset_tilt, "fall reset_tilt (rad)", fall.where, allow_zero=True)
+        self._pushes = [self._push(push) for push in plan.pushes]
+        self._pushing = [False] * len(self._pushes)
+        self._pending: list[Event] = []
+        self._reset_rng = stream(self.seed, "world.reset")
+        self.time_ns = 0
+        self._readings: dict[str, Any] | None = None
+        self.reset_robot()
+
+    def _build_terrain(self) -> None:
+        c = self.client
+        plane = p.createCollisionShape(p.GEOM_PLANE, physicsClientId=c)
+        ground = p.createMultiBody(0, plane, physicsClientId=c)
+        p.changeDynamics(ground, BASE, lateralFriction=self.plan.ground_friction, physicsClientId=c)
+        arena = self.plan.arena
+        if arena is None:
+            return
+        span = arena.half_extent + arena.thickness
+        offset = arena.half_extent + arena.thickness / 2
+        for axis, sign in ((0, 1), (0, -1), (1, 1), (1, -1)):
+            half = [span, span, arena.height / 2]
+            half[axis] = arena.thickness / 2
+            center = [0.0, 0.0, arena.height / 2]
+            center[axis] = sign * offset
+            shape = p.createCollisionShape(p.GEOM_BOX, halfExtents=half, physicsClientId=c)
+            visual = p.createVisualShape(p.GEOM_BOX, halfExtents=half, physicsClientId=c)
+            wall = p.createMultiBody(0, shape, visual, basePosition=center, physicsClientId=c)
+            p.changeDynamics(
+                wall, BASE, lateralFriction=self.plan.ground_friction, physicsClientId=c
+            )
+
+    def _check_topics(self) -> None:
+        seen: set[str] = set()
+        for sensor in self._sensors:
+            if sensor.topic in seen or sensor.topic in self._actuators:
+                raise WorldError(
+                    f"topic {sensor.topic} is used twice"
+                    + (f" (defined at {sensor.plan.where})" if sensor.plan.where else ""),
+                    hint="give each sensor and actuator its own topic",
+                )
+            seen.add(sensor.topic)
+
+    def _push(self, push: PushPlan) -> tuple[PushPlan, int, PushSchedule]:
+        """A push with its link index and schedule, after checking its times."""
+        where = f" (defined at {push.where})" if push.where else ""
+        if push.duration <= 0 or push.at < 0:
+            raise WorldError(
+                f"push at {push.at} s for {push.duration} s{where}: needs at >= 0 and a "
+                "positive duration"
+            )
+        if push.repeat is not None and push.repeat < push.duration:
+            raise WorldError(
+                f"push at {push.at} s repeats every {push.repeat} s, shorter than its "
+                f"duration {push.duration} s{where}"
+            )
+        try:
+            schedule = PushSchedule.from_plan(push)
+        except ValueError as error:
+            raise WorldError(f"push at {push.at} s{where}: {error}") from None
+        return push, self.body.link(push.link, "push link", push.where), schedule
+
+    def reset(self) -> None:
+        """Rebuild the whole world as freshly constructed (time 0, streams restarted)."""
+        self._build()
+
+    def close(self) -> None:
+        """Disconnect from pybullet; safe to call twice."""
+        if self._client is not None:
+            if p.isConnected(physicsClientId=self._client):
+                p.disconnect(physicsClientId=self._client)
+            self._client = None
+
+    def __enter__(self) -> Self:
+        return self
+
+    def __exit__(self, *exc_info: object) -> None:
+        self.close()
+
+    @property
+    def client(self) -> int:
+        """The pybullet client id of this world."""
+        if self._client is None:
+            raise WorldError("the world is closed")
+        return self._client
+
+    # -- stepping --------------------------------------------------------------------------
+
+    def advance(self, period_ns: int) -> None:
+        """Run ``period_ns`` of physics in substeps of ``physics_step``, applying the current
+        commands and any active push; raise WorldError if the physics diverged."""
+        try:
+            substeps = steps_per(period_ns, self.step_ns)
+        except ValueError:
+            raise WorldError(
+                f"the control period {period_ns / 1e6} ms is not a multiple of the physics "
+                f"step {self.plan.physics_step_ms} ms",
+                hint="choose a physics step that divides the control period (e.g. 1, 2, 4 ms)",
+            ) from None
+        c = self.client
+        body = self.body.id
+        for k in range(substeps):
+            t_ns = self.time_ns + k * self.step_ns
+            for actuator in self._actuators.values():
+                actuator.before_substep()
+            for i, (push, link, schedule) in enumerate(self._pushes):
+                active = schedule.active(t_ns)
+                if active != self._pushing[i]:
+                    self._pushing[i] = active
+                    kind = "push_start" if active else "push_end"
+                    self._pending.append(
+                        Event(kind, t_ns, {"link": push.link, "force": list(push.force)})
+                    )
+                if active:
+                    where = self.body.frame(link).com_position.tolist()
+                    p.applyExternalForce(
+                        body, link, list(push.force), where, p.WORLD_FRAME, physicsClientId=c
+                    )
+            if k == substeps - 1:
+                for imu in self.imus:
+                    imu.before_last_substep()
+            p.stepSimulation(physicsClientId=c)
+        self.time_ns += period_ns
+        self._readings = None
+        self._check_divergence()
+
+    def _check_divergence(self) -> None:
+        frame = self.body.frame(BASE)
+        values = np.concatenate([frame.com_position, frame.linear_velocity, frame.angular_velocity])
+        position = float(np.max(np.abs(frame.com_position)))
+        speed = float(np.linalg.norm(frame.linear_velocity))
+        rate = float(np.linalg.norm(frame.angular_velocity))
+        if (
+            not np.all(np.isfinite(values))
+            or position > MAX_POSITION_M
+            or speed > MAX_SPEED_M_S
+            or rate > MAX_RATE_RAD_S
+        ):
+            model = self.plan.robot.model.name
+            where = f" (defined at {self.plan.robot.where})" if self.plan.robot.where else ""
+            raise WorldError(
+                f"the physics diverged at t = {self.time_ns / NS_PER_S:.3f} s: {model}{where} "
+                f"base at {position:.3g} m, speed {speed:.3g} m/s, rate {rate:.3g} rad/s",
+                hint="lower physics_step, check the model's masses and inertias, and limit "
+                "the motors' torques",
+            )
+
+    # -- ports -----------------------------------------------------------------------------
+
+    def sensor_messages(self) -> dict[str, Any]:
+        """The latest reading of every sensor, topic → message (read once per period: asking
+        twice gives the same messages and draws no new noise)."""
+        if self._readings is None:
+            self._readings = {s.topic: s.read(self.time_ns) for s in self._sensors}
+        return dict(self._readings)
+
+    def apply(self, topic: str, message: object) -> None:
+        """Send ``message`` to the actuator on ``topic``; it acts from the next ``advance``."""
+        actuator = self._actuators.get(topic)
+        if actuator is None:
+            close = get_close_matches(topic, list(self._actuators), n=1)
+            valid = ", ".join(self._actuators) or "none"
+            raise WorldError(
+                f"no actuator listens on {topic}",
+                hint=(f"did you mean {close[0]}? " if close else "") + f"actuator topics: {valid}",
+            )
+        actuator.apply(message)
+
+    @property
+    def actuator_topics(self) -> tuple[str, ...]:
+        """The topics ``apply`` accepts, in plan order."""
+        return tuple(self._actuators)
+
+    # -- events ----------------------------------------------------------------------------
+
+    def check_events(self, now_ns: int) -> list[Event]:
+        """Pushes that started or ended during the last period, then falls (each followed by
+        a reset when the plan asks for one). ``now_ns`` stamps the fall and reset."""
+        events, self._pending = self._pending, []
+        roll, pitch, _ = self.base_euler()
+        for fall in self.plan.falls:
+            value = pitch if fall.angle == "pitch" else roll
+            if abs(value) <= fall.threshold:
+                continue
+            events.append(
+                Event(
+                    "fall",
+                    now_ns,
+                    {"angle": fall.angle, "value": value, "threshold": fall.threshold},
+                )
+            )
+            if fall.reset:
+                tilt = float(self._reset_rng.uniform(-fall.reset_tilt, fall.reset_tilt))
+                self.reset_robot(tilt=tilt, axis=fall.angle)
+                events.append(
+                    Event("reset", now_ns, {"cause": "fall", "tilt": tilt, "axis": fall.angle})
+                )
+                break
+        return events
+
+    def reset_robot(self, tilt: float = 0.0, axis: str = "pitch") -> None:
+        """Put the robot at its spawn pose at rest with zeroed commands (the NRP's
+        RESET_ROBOT_POSE), optionally tilted by ``tilt`` rad about the ``axis`` (pitch|roll).
+        Only the robot: time, pushes and streams go on."""
+        pose = self.plan.robot.pose
+        roll = pose.roll + (tilt if axis == "roll" else 0.0)
+        pitch = pose.pitch + (tilt if axis == "pitch" else 0.0)
+        orientation = quaternion_from_euler(roll, pitch, pose.yaw)
+        self.body.place_base((pose.x, pose.y, pose.z), orientation)
+        for actuator in self._actuators.values():
+            actuator.zero()
+        for imu in self.imus:
+            imu.at_rest()
+        self._readings = None
+
+    def base_euler(self) -> tuple[float, float, float]:
+        """Roll, pitch, yaw (rad) of the base link, noise-free."""
+        return euler_from_quaternion(self.body.frame(self.body.base_link).orientation)
+
+    def base_rates(self) -> np.ndarray:
+        """The base link's angular velocity in its own frame (rad/s), noise-free."""
+        frame = self.body.frame(self.body.base_link)
+        return matrix_from_quaternion(frame.orientation).T @ frame.angular_velocity
+
+    # -- determinism -----------------------------------------------------------------------
+
+    def state(self) -> np.ndarray:
+        """The full dynamic state (base COM pose and velocities, joint positions and velocities),
+        float64; two worlds that agree bit for bit here evolve identically."""
+        return self.body.state()
+
+    def state_digest(self) -> str:
+        """``sha256:…`` over the time and the exact bytes of :meth:`state`."""
+        digest = hashlib.sha256(self.time_ns.to_bytes(8, "little", signed=True))
+        digest.update(self.state().tobytes())
+        return "sha256:" + digest.hexdigest()

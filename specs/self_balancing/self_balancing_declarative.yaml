@@ -1,0 +1,101 @@
+# The seed experiment (docs/self_balancing.md): a two-wheeled robot learns to balance with a
+# 28-neuron network, Gaussian-tuned sensory populations feeding motor neurons through
+# dopamine-modulated STDP. Declarative transfer functions only; the same experiment with NRP
+# Python transfer functions is self_balancing.exc.
+experiment:
+  name: Self-balancing robot (declarative transfer functions)
+  description: >-
+    A two-wheeled robot with a mass mounted high on its body learns to balance: the IMU pitch
+    error is encoded by Gaussian-tuned Poisson sensory neurons (18 main, 6 multiplier) feeding
+    one motor neuron each through dopamine-modulated STDP; dopamine rises when the error does
+    not shrink fast enough. A fall resets the robot; the weights persist.
+  timeout: 300
+  seed: 1
+  environment:
+    world:
+      physics_step: 4
+      walls: {half_extent: 2.0, height: 0.3}
+    robot_poses:
+      - {robot_id: robot, x: 0, y: 0, z: 0.04}
+  events:
+    fall: {robot_id: robot, angle: pitch, threshold: 0.5, reset: true, reset_tilt: 0.08}
+bibi:
+  timestep: 20
+  brain:
+    resolution: 0.1
+    populations:
+      - {name: sensory_main, model: parrot_neuron, size: 18}
+      - name: motor_main
+        model: iaf_psc_alpha
+        size: 1
+        params: {C_m: 250.0, tau_m: 10.0, V_th: -55.0, t_ref: 2.0, I_e: 300.0}
+      - {name: dopamine_main, model: parrot_neuron, size: 1}
+      - {name: sensory_mult, model: parrot_neuron, size: 6}
+      - name: motor_mult
+        model: iaf_psc_alpha
+        size: 1
+        params: {C_m: 250.0, tau_m: 10.0, V_th: -55.0, t_ref: 2.0, I_e: 300.0}
+      - {name: dopamine_mult, model: parrot_neuron, size: 1}
+    volume_transmitters:
+      - {name: vt_main, source: dopamine_main}
+      - {name: vt_mult, source: dopamine_mult}
+    projections:
+      - name: main_plastic
+        source: sensory_main
+        target: motor_main
+        connector: {rule: all_to_all}
+        synapse:
+          model: stdp_dopamine_synapse
+          volume_transmitter: vt_main
+          params: {A_plus: 0.002, A_minus: 0.001, tau_plus: 20.0, tau_c: 300.0, tau_n: 100.0,
+                   b: 0.1, Wmin: 0.0, Wmax: 300.0}
+        weight: {uniform: {low: 8.0, high: 20.0}}
+        delay: 1.0
+      - name: mult_plastic
+        source: sensory_mult
+        target: motor_mult
+        connector: {rule: all_to_all}
+        synapse:
+          model: stdp_dopamine_synapse
+          volume_transmitter: vt_mult
+          params: {A_plus: 0.002, A_minus: 0.001, tau_plus: 20.0, tau_c: 300.0, tau_n: 100.0,
+                   b: 0.1, Wmin: 0.0, Wmax: 200.0}
+        weight: {uniform: {low: 5.0, high: 25.0}}
+        delay: 1.0
+  bodies:
+    - robot_id: robot
+      robot:
+        model: robot/balancer.urdf
+        base_link: chassis
+        sensors:
+          imu: {link: chassis, topic: /robot/imu_data,
+                noise: {orientation: 0.002, angular_velocity: 0.02}}
+          base_pose: {topic: /robot/pose}
+        actuators:
+          diff_drive: {topic: /robot/cmd_vel, left_joint: left_wheel_joint,
+                       right_joint: right_wheel_joint, wheel_radius: 0.04,
+                       wheel_separation: 0.18, max_torque: 0.1}
+  transfer_functions:
+    - kind: signal
+      name: error
+      terms:
+        - {topic: /robot/imu_data, field: pitch, gain: 1.0}
+        - {topic: /robot/imu_data, field: angular_velocity.y, gain: 0.08}
+        - {topic: /robot/cmd_vel, field: linear.x, gain: 0.015}
+    - {kind: gaussian_encoder, name: encode_main, signal: error, population: sensory_main,
+       width: 1.0, peak_rate: 400.0, peak_full_at: 0.35, device: {weight: 1.0, delay: 0.1}}
+    - {kind: gaussian_encoder, name: encode_mult, signal: error, population: sensory_mult,
+       width: 0.8, peak_rate: 400.0, peak_full_at: 0.35, device: {weight: 1.0, delay: 0.1}}
+    - {kind: dopamine_rule, name: dopamine_main, signal: error, population: dopamine_main,
+       baseline: 100.0, gain: 10000.0, decay: 0.867, max: 600.0,
+       device: {weight: 1.0, delay: 0.1}}
+    - {kind: dopamine_rule, name: dopamine_mult, signal: error, population: dopamine_mult,
+       baseline: 100.0, gain: 1500.0, offset: 0.1, max: 600.0,
+       device: {weight: 1.0, delay: 0.1}}
+    - {kind: twist_decoder, name: drive, population: motor_main, readout: voltage_and_spikes,
+       multiplier: {population: motor_mult, gain: 0.5}, sign_signal: error, gain: 1.0,
+       mode: acceleration, limit: 1.5, topic: /robot/cmd_vel}
+  recording:
+    voltages: [motor_main, motor_mult]
+    weights: [main_plastic, mult_plastic]
+    every: 5

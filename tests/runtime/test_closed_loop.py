@@ -1,0 +1,104 @@
+"""The closed loop end to end: real pybullet, the real numpy engine, real MCAP files."""
+
+from __future__ import annotations
+
+import json
+import math
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from bibikit.record import read_attachments, read_manifest, read_messages, verify
+from bibikit.runtime.replay import replay
+from tests.runtime.helpers import SPECS, run_spec
+
+SELF_BALANCING = SPECS / "self_balancing" / "self_balancing.exc"
+DECLARATIVE = SPECS / "self_balancing" / "self_balancing_declarative.yaml"
+PID = SPECS / "pid_balancer" / "pid_balancer.yaml"
+
+
+def topic_values(path: Path, topic: str) -> list[tuple[int, dict]]:
+    return [(t, m) for name, t, m in read_messages(path) if name == topic]
+
+
+def test_pid_baseline_stays_up_through_pushes(tmp_path):
+    out = tmp_path / "pid.mcap"
+    summary = run_spec(PID, out, duration=60.0)
+    assert summary["events"].get("fall", 0) == 0
+    assert summary["events"]["push_start"] >= 5
+    pitch = np.array([m["pitch"] for _, m in topic_values(out, "/robot/imu")])
+    assert len(pitch) == 3000
+    assert math.sqrt(np.mean(pitch**2)) < 0.05
+
+
+def test_two_runs_same_digest_other_seed_other_digest(tmp_path):
+    first = run_spec(SELF_BALANCING, tmp_path / "a.mcap", duration=2.0)
+    second = run_spec(SELF_BALANCING, tmp_path / "b.mcap", duration=2.0)
+    other = run_spec(SELF_BALANCING, tmp_path / "c.mcap", duration=2.0, seed=7)
+    assert first["digest"] == second["digest"]
+    assert other["digest"] != first["digest"]
+    assert (tmp_path / "a.mcap").read_bytes() == (tmp_path / "b.mcap").read_bytes()
+
+
+def test_recording_is_complete_and_valid(tmp_path):
+    out = tmp_path / "run.mcap"
+    summary = run_spec(SELF_BALANCING, out, duration=1.0)
+    checked = verify(out)
+    assert checked.ok, checked.problems
+    assert checked.recorded_digest == summary["digest"]
+    topics = {topic for topic, _, _ in read_messages(out)}
+    for population in ("sensory_main", "motor_main", "dopamine_main", "sensory_mult",
+                       "motor_mult", "dopamine_mult"):
+        assert f"/brain/{population}/spikes" in topics
+    assert {"/robot/imu", "/robot/cmd_vel", "/robot/pose", "/experiment/events",
+            "/brain/main_plastic/weights", "/brain/motor_main/voltage"} <= topics
+    assert len(topic_values(out, "/robot/imu")) == 50
+    manifest = read_manifest(out)
+    assert manifest["seed"] == summary["seed"]
+    assert manifest["engine"]["name"] == "numpy"
+    assert {tf["file"] for tf in manifest["transfer_functions"]} == {
+        "encode_error.py", "dopamine.py", "drive.py"}
+    attachments = read_attachments(out)
+    assert {"self_balancing.exc", "self_balancing.bibi", "drive.py",
+            "robot/balancer.urdf"} <= set(attachments)
+    assert attachments["drive.py"] == (SELF_BALANCING.parent / "drive.py").read_bytes()
+    end = topic_values(out, "/experiment/events")[-1][1]
+    assert end["kind"] == "end" and end["data"]["status"] == "completed"
+
+
+def test_sensory_spikes_follow_the_gaussian_encoder(tmp_path):
+    """Tilted forward, the main sensory neurons above the centre fire most."""
+    out = tmp_path / "tilted.mcap"
+    run_spec(DECLARATIVE, out, duration=0.2,
+             overrides=("experiment.environment.robot_poses.0.pitch=0.3",))
+    counts = np.zeros(18)
+    for _, message in topic_values(out, "/brain/sensory_main/spikes"):
+        np.add.at(counts, message["neurons"], 1)
+    assert counts.sum() > 0
+    assert counts[9:].sum() > 3 * counts[:9].sum()
+
+
+def test_replay_matches(tmp_path):
+    out = tmp_path / "run.mcap"
+    run_spec(SELF_BALANCING, out, duration=1.0)
+    result = replay(out)
+    assert result["match"], result
+
+
+def test_cli_run_prints_the_summary(tmp_path):
+    out = tmp_path / "cli.mcap"
+    done = subprocess.run(
+        [sys.executable, "-m", "bibikit", "run", str(DECLARATIVE), "--duration", "0.5",
+         "--out", str(out), "--json", "--set", "experiment.seed=3"],
+        capture_output=True, text=True, check=False,
+    )
+    assert done.returncode == 0, done.stderr
+    summary = json.loads(done.stdout.strip().splitlines()[-1])
+    assert summary["seed"] == 3
+    assert summary["digest"].startswith("sha256:")
+    assert summary["sim_time_s"] == pytest.approx(0.5)
+    assert summary["recording"] == str(out)
+    assert read_manifest(out)["overrides"] == ["experiment.seed=3"]

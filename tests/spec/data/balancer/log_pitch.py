@@ -1,0 +1,7 @@
+# A Python transfer function in NRP style: logs the pitch every period.
+@nrp.MapRobotSubscriber("imu", Topic("/robot/imu_data", sensor_msgs.msg.Imu))
+@nrp.MapVariable("last_pitch", initial_value=0.0)
+@nrp.Robot2Neuron()
+def log_pitch(t, imu, last_pitch):
+    if imu.value is not None:
+        last_pitch.value = imu.value.orientation.y

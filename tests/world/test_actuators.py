@@ -1,0 +1,110 @@
+"""Differential-drive kinematics and joint motors, from the formula to the real wheels."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import pytest
+
+from bibikit.msgs.geometry import Twist, Vector3
+from bibikit.msgs.sensor import JointState
+from bibikit.msgs.std import Float64
+from bibikit.world.baseline import PDBalancer
+from bibikit.world.errors import WorldError
+from bibikit.world.kinematics import wheel_speeds
+from bibikit.world.plan import JointMotorPlan
+from bibikit.world.reference import balancer_plan
+from bibikit.world.world import World
+from tests.world.conftest import PERIOD_NS
+
+
+def test_wheel_speeds_formula():
+    # v = 0.2 m/s, ω = 1 rad/s, r = 0.04 m, L = 0.18 m: (0.2 ∓ 0.09) / 0.04
+    assert wheel_speeds(0.2, 1.0, 0.04, 0.18) == pytest.approx((2.75, 7.25))
+    assert wheel_speeds(0.0, 2.0, 0.05, 0.2) == pytest.approx((-4.0, 4.0))
+    assert wheel_speeds(-0.1, 0.0, 0.05, 0.2) == pytest.approx((-2.0, -2.0))
+
+
+@pytest.mark.parametrize(("v", "w"), [(0.2, 0.5), (-0.1, 0.0), (0.0, -2.0)])
+def test_wheels_reach_the_twists_wheel_speeds_within_a_period(world, v, w):
+    world.apply("/robot/cmd_vel", Twist(linear=Vector3(x=v), angular=Vector3(z=w)))
+    world.advance(PERIOD_NS)
+    velocity = world.sensor_messages()["/robot/joint_states"].velocity
+    assert velocity == pytest.approx(wheel_speeds(v, w, 0.04, 0.18), rel=1e-3, abs=1e-3)
+
+
+def test_balanced_robot_turns_at_the_commanded_yaw_rate():
+    """Kinematics end to end: a balanced robot spinning in place turns at angular.z."""
+    with World(balancer_plan(), seed=0) as world:
+        balancer = PDBalancer()
+        yaw_rates = []
+        for k in range(100):
+            command = balancer.step(world.sensor_messages()["/robot/imu_data"])
+            command.angular.z = 1.0
+            world.apply("/robot/cmd_vel", command)
+            world.advance(PERIOD_NS)
+            if k >= 50:
+                yaw_rates.append(world.sensor_messages()["/robot/imu_data"].angular_velocity.z)
+        assert world.check_events(world.time_ns) == []
+    assert sum(yaw_rates) / len(yaw_rates) == pytest.approx(1.0, rel=0.03)
+
+
+def test_max_wheel_speed_clips_the_targets():
+    plan = balancer_plan()
+    drive = dataclasses.replace(plan.diff_drives[0], max_wheel_speed=2.0)
+    with World(dataclasses.replace(plan, diff_drives=(drive,)), seed=0) as world:
+        world.apply("/robot/cmd_vel", Twist(linear=Vector3(x=1.0)))
+        world.advance(PERIOD_NS)
+        assert world.sensor_messages()["/robot/joint_states"].velocity == pytest.approx(
+            [2.0, 2.0], rel=1e-3
+        )
+
+
+def _with_motor(mode: str, max_torque: float = 0.02) -> World:
+    motor = JointMotorPlan(
+        topic="/robot/left_wheel/cmd",
+        joints=("left_wheel_joint",),
+        mode=mode,
+        max_torque=max_torque,
+    )
+    plan = balancer_plan(diff_drives=(), joint_motors=(motor,))
+    return World(plan, seed=0)
+
+
+def test_joint_velocity_motor_takes_float64_and_jointstate():
+    with _with_motor("velocity", max_torque=0.1) as world:
+        world.apply("/robot/left_wheel/cmd", Float64(3.0))
+        world.advance(2 * PERIOD_NS)
+        velocity = world.sensor_messages()["/robot/joint_states"].velocity
+        assert velocity[0] == pytest.approx(3.0, rel=0.02)
+        world.apply("/robot/left_wheel/cmd", JointState(name=["left_wheel_joint"], velocity=[-1.0]))
+        world.advance(2 * PERIOD_NS)
+        assert world.sensor_messages()["/robot/joint_states"].velocity[0] == pytest.approx(
+            -1.0, rel=0.02
+        )
+
+
+def test_joint_torque_motor_clips_to_max_torque():
+    with _with_motor("torque") as world:
+        world.apply("/robot/left_wheel/cmd", Float64(5.0))
+        world.advance(PERIOD_NS)
+        joints = world.sensor_messages()["/robot/joint_states"]
+        assert joints.effort[0] == pytest.approx(0.02)
+        assert joints.velocity[0] > 0
+        assert joints.effort[1] == 0.0  # the other wheel is free: no motor at all
+
+
+def test_actuator_errors_name_the_topic_and_the_valid_choices(world):
+    with pytest.raises(WorldError, match="no actuator listens on /robot/cmd_vell") as error:
+        world.apply("/robot/cmd_vell", Twist())
+    assert "did you mean /robot/cmd_vel" in error.value.hint
+    with pytest.raises(WorldError, match="takes a geometry_msgs.msg.Twist, got Float64"):
+        world.apply("/robot/cmd_vel", Float64(1.0))
+    with pytest.raises(WorldError, match="must be finite"):
+        world.apply("/robot/cmd_vel", Twist(linear=Vector3(x=float("nan"))))
+    wrong_joint = JointState(name=["right_wheel_joint"], velocity=[1.0])
+    with (
+        _with_motor("velocity") as motor_world,
+        pytest.raises(WorldError, match="names joint 'right_wheel_joint'"),
+    ):
+        motor_world.apply("/robot/left_wheel/cmd", wrong_joint)

@@ -1,0 +1,80 @@
+"""Same plan, seed and commands give bit-identical worlds; a full reset replays exactly."""
+
+from __future__ import annotations
+
+import numpy as np
+import pybullet as p
+
+from bibikit.world.plan import ImuNoise, ImuPlan
+from bibikit.world.reference import balancer_plan
+from bibikit.world.world import World
+from tests.world.conftest import PERIOD_NS, command_sequence, drive
+
+
+def test_two_fresh_worlds_evolve_bit_identically():
+    commands = command_sequence(1, 100)
+    with World(balancer_plan(), seed=3) as first, World(balancer_plan(), seed=3) as second:
+        assert first.client != second.client
+        states_a = drive(first, commands)
+        states_b = drive(second, commands)
+        assert first.state_digest() == second.state_digest()
+    for a, b in zip(states_a, states_b, strict=True):
+        assert a.tobytes() == b.tobytes()
+    # the commands did move the robot: the comparison is not between two resting worlds
+    assert not np.array_equal(states_a[0], states_a[-1])
+
+
+def test_full_reset_replays_the_first_run_exactly(world):
+    commands = command_sequence(2, 60)
+    first = drive(world, commands)
+    world.reset()
+    assert world.time_ns == 0
+    second = drive(world, commands)
+    assert [s.tobytes() for s in first] == [s.tobytes() for s in second]
+
+
+def test_reset_robot_then_rerun_replays_the_first_run(world):
+    commands = command_sequence(4, 60)
+    first = drive(world, commands)
+    world.reset_robot()
+    second = drive(world, commands)
+    assert [s.tobytes() for s in first] == [s.tobytes() for s in second]
+
+
+def test_reset_robot_then_rerun_is_reproducible_across_worlds():
+    commands = command_sequence(3, 40)
+    digests = []
+    for _ in range(2):
+        with World(balancer_plan(), seed=5) as world:
+            drive(world, commands)
+            world.reset_robot(tilt=0.05)
+            drive(world, commands)
+            digests.append(world.state_digest())
+    assert digests[0] == digests[1]
+
+
+def test_imu_noise_is_seeded_and_per_seed():
+    noisy = balancer_plan(imus=(ImuPlan(noise=ImuNoise(0.01, 0.1, 0.5)),))
+
+    def readings(seed: int) -> list[float]:
+        with World(noisy, seed=seed) as world:
+            values = []
+            for _ in range(5):
+                world.advance(PERIOD_NS)
+                imu = world.sensor_messages()["/robot/imu_data"]
+                again = world.sensor_messages()["/robot/imu_data"]
+                assert again == imu  # one reading per period, no new draws
+                values += [imu.pitch, imu.angular_velocity.x, imu.linear_acceleration.z]
+            return values
+
+    assert readings(11) == readings(11)
+    assert readings(11) != readings(12)
+
+
+def test_world_uses_its_own_client_and_closes_twice():
+    world = World(balancer_plan(), seed=0)
+    client = world.client
+    assert p.isConnected(physicsClientId=client)
+    world.close()
+    world.close()
+    assert not p.isConnected(physicsClientId=client)
