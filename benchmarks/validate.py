@@ -22,7 +22,10 @@ DEFAULT_SPECS = [
 ]
 FORBIDDEN = ("pybullet", "nest", "numba", "mcap", "bibikit.runtime", "bibikit.world")
 BUDGET_S = 0.3
-_RUN = "import sys; sys.argv = ['bibikit', 'validate', sys.argv[1]]; from bibikit.cli import main; main()"
+_RUN = (
+    "import sys; sys.argv = ['bibikit', 'validate', sys.argv[1]]; "
+    "from bibikit.cli import main; main()"
+)
 _MODULES = (
     "import sys, runpy; sys.argv = ['bibikit', 'validate', sys.argv[1]]\n"
     "from bibikit.cli import main\n"

@@ -65,14 +65,16 @@ def brunel_network(rng: np.random.Generator, n: int = 10_000, indegree: int = 10
                    model: str = "iaf_psc_alpha", plastic: bool = False) -> NetworkPlan:
     """A balanced random network (Brunel 2000, model A): 80 % excitatory, 20 % inhibitory,
     ``indegree`` inputs per neuron (80 % E, 20 % I; 10,000 x 100 = 1,000,000 synapses),
-    J_E = 40 pA, g = 5, delay 1.5 ms, a constant drive I_e = 400 pA.
+    J_E = 40 pA, g = 5, delay 1.5 ms, a constant drive I_e = 400 pA and initial V_m drawn
+    uniformly between -70 and -55 mV.
     ``plastic`` makes the E -> E synapses ``stdp_synapse`` (Wmax 80 pA).
     """
     n_e = n * 4 // 5
     n_i = n - n_e
     c_e, c_i = indegree * 4 // 5, indegree - indegree * 4 // 5
-    params = {"I_e": 400.0, "V_m": -65.0}
-    pops = (PopulationPlan("exc", model, n_e, params), PopulationPlan("inh", model, n_i, params))
+    params = {"I_e": 400.0}
+    pops = (PopulationPlan("exc", model, n_e, params, rng.uniform(-70.0, -55.0, n_e)),
+            PopulationPlan("inh", model, n_i, params, rng.uniform(-70.0, -55.0, n_i)))
     j_e, g, delay = 40.0, 5.0, 1.5
     projections = []
     for src, n_src, c, w in (("exc", n_e, c_e, j_e), ("inh", n_i, c_i, -g * j_e)):

@@ -205,19 +205,19 @@ def _stdp_send(j, t_s, tps, c_post, c_d, c_w, spar, r, kplus, tlast, fac, tmi, h
 
 
 @_compiled
-def _cond_deriv(v, dge, ge, dgi, gi, refractory, par, i, i_stim):  # type: ignore[no-untyped-def]
+def _cond_deriv(v, dge, ge, dgi, gi, refractory, par, pr, i_stim):  # type: ignore[no-untyped-def]
     """Right-hand side of iaf_cond_alpha (NEST's iaf_cond_alpha_dynamics)."""
-    vv = par[i, 2] if refractory else min(v, par[i, 1])
+    vv = par[pr, 2] if refractory else min(v, par[pr, 1])
     if refractory:
         fv = 0.0
     else:
-        fv = (-par[i, 5] * (vv - par[i, 3]) - ge * (vv - par[i, 6]) - gi * (vv - par[i, 7]) + i_stim + par[i, 0]
-              ) / par[i, 4]
-    return fv, -dge / par[i, 8], dge - ge / par[i, 8], -dgi / par[i, 9], dgi - gi / par[i, 9]
+        fv = (-par[pr, 5] * (vv - par[pr, 3]) - ge * (vv - par[pr, 6]) - gi * (vv - par[pr, 7]) + i_stim + par[pr, 0]
+              ) / par[pr, 4]
+    return fv, -dge / par[pr, 8], dge - ge / par[pr, 8], -dgi / par[pr, 9], dgi - gi / par[pr, 9]
 
 
 @_compiled
-def run(n0, steps, m, h, tps, nsub, model, par, vm, refr, x1, dx1, x2, dx2, y0, bex, binh,
+def run(n0, steps, m, h, tps, nsub, model, prow, par, vm, refr, x1, dx1, x2, dx2, y0, bex, binh,
         bcur, src_ptr, c_post, c_w, c_d, c_kind, c_set, c_rport, c_vt, spar, kplus, cel, nda, tlast,
         tlast_step, didx, fac, has_hist, kminus, last_spk, tmi, hist_t, hist_k, hist_c, hist_n,
         hist_end, rev_ptr, rev_conn, vt_ptr, vt_conn, vt_di, vt_buf, dopa_s, dopa_t, dopa_m,
@@ -227,7 +227,7 @@ def run(n0, steps, m, h, tps, nsub, model, par, vm, refr, x1, dx1, x2, dx2, y0, 
     written to ``out_*`` (neuron, stamp, multiplicity). ``steps`` and ``n0`` are multiples of
     the min delay ``m``; ``in_*`` are the input spikes of this advance sorted by stamp."""
     n = model.shape[0]
-    ring = bex.shape[1]
+    ring = bex.shape[0]
     n_out = 0
     slice_first = 0
     in_pos = 0
@@ -239,59 +239,60 @@ def run(n0, steps, m, h, tps, nsub, model, par, vm, refr, x1, dx1, x2, dx2, y0, 
     for s in range(n0, n0 + steps):
         slot = s % ring
         for i in range(n):
-            ex = bex[i, slot]
-            inh = binh[i, slot]
-            cur = bcur[i, slot]
-            bex[i, slot] = 0.0
-            binh[i, slot] = 0.0
-            bcur[i, slot] = 0.0
+            ex = bex[slot, i]
+            inh = binh[slot, i]
+            cur = bcur[slot, i]
+            bex[slot, i] = 0.0
+            binh[slot, i] = 0.0
+            bcur[slot, i] = 0.0
             mc = model[i]
+            pr = prow[i]
             mult = 0
             if mc == 0:
                 if refr[i] == 0:
-                    v = (par[i, 4] * (y0[i] + par[i, 0]) + par[i, 5] * dx1[i] + par[i, 6] * x1[i]
-                         + par[i, 7] * dx2[i] + par[i, 8] * x2[i] + par[i, 9] * vm[i] + vm[i])
-                    vm[i] = par[i, 3] if v < par[i, 3] else v
+                    v = (par[pr, 4] * (y0[i] + par[pr, 0]) + par[pr, 5] * dx1[i] + par[pr, 6] * x1[i]
+                         + par[pr, 7] * dx2[i] + par[pr, 8] * x2[i] + par[pr, 9] * vm[i] + vm[i])
+                    vm[i] = par[pr, 3] if v < par[pr, 3] else v
                 else:
                     refr[i] -= 1
-                x1[i] = par[i, 12] * dx1[i] + par[i, 10] * x1[i]
-                dx1[i] *= par[i, 10]
-                dx1[i] += par[i, 14] * ex
-                x2[i] = par[i, 13] * dx2[i] + par[i, 11] * x2[i]
-                dx2[i] *= par[i, 11]
-                dx2[i] += par[i, 15] * inh
-                if vm[i] >= par[i, 1]:
-                    refr[i] = int(par[i, 16])
-                    vm[i] = par[i, 2]
+                x1[i] = par[pr, 12] * dx1[i] + par[pr, 10] * x1[i]
+                dx1[i] *= par[pr, 10]
+                dx1[i] += par[pr, 14] * ex
+                x2[i] = par[pr, 13] * dx2[i] + par[pr, 11] * x2[i]
+                dx2[i] *= par[pr, 11]
+                dx2[i] += par[pr, 15] * inh
+                if vm[i] >= par[pr, 1]:
+                    refr[i] = int(par[pr, 16])
+                    vm[i] = par[pr, 2]
                     mult = 1
                 y0[i] = cur
             elif mc == 1:
                 if refr[i] == 0:
-                    vm[i] = vm[i] * par[i, 9] + x1[i] * par[i, 5] + x2[i] * par[i, 7] + (par[i, 0] + y0[i]) * par[i, 4]
+                    vm[i] = vm[i] * par[pr, 9] + x1[i] * par[pr, 5] + x2[i] * par[pr, 7] + (par[pr, 0] + y0[i]) * par[pr, 4]
                 else:
                     refr[i] -= 1
-                x1[i] *= par[i, 10]
-                x2[i] *= par[i, 11]
+                x1[i] *= par[pr, 10]
+                x2[i] *= par[pr, 11]
                 x1[i] += ex
                 x2[i] += inh
-                if vm[i] >= par[i, 1]:
-                    refr[i] = int(par[i, 16])
-                    vm[i] = par[i, 2]
+                if vm[i] >= par[pr, 1]:
+                    refr[i] = int(par[pr, 16])
+                    vm[i] = par[pr, 2]
                     mult = 1
                 y0[i] = cur
             elif mc == 2:
                 refractory = refr[i] > 0
                 v, a1, b1, a2, b2 = vm[i], dx1[i], x1[i], dx2[i], x2[i]
                 for _ in range(nsub):
-                    k1 = _cond_deriv(v, a1, b1, a2, b2, refractory, par, i, y0[i])
+                    k1 = _cond_deriv(v, a1, b1, a2, b2, refractory, par, pr, y0[i])
                     k2 = _cond_deriv(v + 0.5 * hsub * k1[0], a1 + 0.5 * hsub * k1[1],
                                      b1 + 0.5 * hsub * k1[2], a2 + 0.5 * hsub * k1[3],
-                                     b2 + 0.5 * hsub * k1[4], refractory, par, i, y0[i])
+                                     b2 + 0.5 * hsub * k1[4], refractory, par, pr, y0[i])
                     k3 = _cond_deriv(v + 0.5 * hsub * k2[0], a1 + 0.5 * hsub * k2[1],
                                      b1 + 0.5 * hsub * k2[2], a2 + 0.5 * hsub * k2[3],
-                                     b2 + 0.5 * hsub * k2[4], refractory, par, i, y0[i])
+                                     b2 + 0.5 * hsub * k2[4], refractory, par, pr, y0[i])
                     k4 = _cond_deriv(v + hsub * k3[0], a1 + hsub * k3[1], b1 + hsub * k3[2],
-                                     a2 + hsub * k3[3], b2 + hsub * k3[4], refractory, par, i, y0[i])
+                                     a2 + hsub * k3[3], b2 + hsub * k3[4], refractory, par, pr, y0[i])
                     v += hsub / 6.0 * (k1[0] + 2.0 * k2[0] + 2.0 * k3[0] + k4[0])
                     a1 += hsub / 6.0 * (k1[1] + 2.0 * k2[1] + 2.0 * k3[1] + k4[1])
                     b1 += hsub / 6.0 * (k1[2] + 2.0 * k2[2] + 2.0 * k3[2] + k4[2])
@@ -299,14 +300,14 @@ def run(n0, steps, m, h, tps, nsub, model, par, vm, refr, x1, dx1, x2, dx2, y0, 
                     b2 += hsub / 6.0 * (k1[4] + 2.0 * k2[4] + 2.0 * k3[4] + k4[4])
                 if refractory:
                     refr[i] -= 1
-                    v = par[i, 2]
-                elif v >= par[i, 1]:
-                    refr[i] = int(par[i, 16])
-                    v = par[i, 2]
+                    v = par[pr, 2]
+                elif v >= par[pr, 1]:
+                    refr[i] = int(par[pr, 16])
+                    v = par[pr, 2]
                     mult = 1
                 vm[i], dx1[i], x1[i], dx2[i], x2[i] = v, a1, b1, a2, b2
-                dx1[i] += ex * par[i, 14]
-                dx2[i] += inh * par[i, 15]
+                dx1[i] += ex * par[pr, 14]
+                dx2[i] += inh * par[pr, 15]
                 y0[i] = cur
             else:
                 mult = int(ex)
@@ -319,7 +320,7 @@ def run(n0, steps, m, h, tps, nsub, model, par, vm, refr, x1, dx1, x2, dx2, y0, 
                     _archive(i, s + 1, mult, tps, kminus, last_spk, tmi, hist_t, hist_k, hist_c,
                              hist_n, hist_end)
         for q in range(dc_tgt.shape[0]):
-            bcur[dc_tgt[q], (s + dc_delay[q]) % ring] += dc_amp[q]
+            bcur[(s + dc_delay[q]) % ring, dc_tgt[q]] += dc_amp[q]
         t_end = s + 1
         if t_end % m != 0:
             continue
@@ -379,18 +380,18 @@ def run(n0, steps, m, h, tps, nsub, model, par, vm, refr, x1, dx1, x2, dx2, y0, 
                 tm = model[tgt]
                 if tm == 3:
                     if c_rport[j] == 0:
-                        bex[tgt, slot_j] += mult
+                        bex[slot_j, tgt] += mult
                 elif tm == 2:
                     if w > 0.0:
-                        bex[tgt, slot_j] += w * mult
+                        bex[slot_j, tgt] += w * mult
                     else:
-                        binh[tgt, slot_j] += -w * mult
+                        binh[slot_j, tgt] += -w * mult
                 else:
                     weighted = w * mult
                     if weighted > 0.0:
-                        bex[tgt, slot_j] += weighted
+                        bex[slot_j, tgt] += weighted
                     else:
-                        binh[tgt, slot_j] += weighted
+                        binh[slot_j, tgt] += weighted
         slice_first = n_out
         # stdp_synapse: potentiation for post spikes that have reached their synapses
         if rev_conn.shape[0] > 0:

@@ -42,6 +42,7 @@ class Layout:
     pop_model: dict[str, str]
     e_l: np.ndarray
     model: np.ndarray
+    prow: np.ndarray
     par: np.ndarray
     v0: np.ndarray
     tau_minus_inv: np.ndarray
@@ -167,7 +168,7 @@ def build_layout(plan: NetworkPlan) -> Layout:
         raise UserError(f"resolution {h} ms must be a positive multiple of 0.001 ms")
     pop_slice: dict[str, slice] = {}
     pop_model: dict[str, str] = {}
-    rows, models, e_l, v0, tmi = [], [], [], [], []
+    rows, prow, models, e_l, v0, tmi = [], [], [], [], [], []
     offset = 0
     for pop in plan.populations:
         if pop.name in pop_slice:
@@ -178,12 +179,18 @@ def build_layout(plan: NetworkPlan) -> Layout:
         pop_slice[pop.name] = slice(offset, offset + pop.size)
         pop_model[pop.name] = pop.model
         offset += pop.size
-        rows.extend([row] * pop.size)
+        prow.extend([len(rows)] * pop.size)
+        rows.append(row)
         models.extend([MODEL_CODES[pop.model]] * pop.size)
         el = params.get("E_L", 0.0)
         e_l.extend([el] * pop.size)
-        vm = params.get("V_m", 0.0)
-        v0.extend([vm - el if pop.model in ("iaf_psc_alpha", "iaf_psc_exp") else vm] * pop.size)
+        vm = np.full(pop.size, params.get("V_m", 0.0))
+        if pop.v_init is not None:
+            vm = np.asarray(pop.v_init, dtype=float).reshape(-1)
+            if vm.size != pop.size or pop.model == "parrot_neuron":
+                raise UserError(f"population '{pop.name}': v_init needs {pop.size} values and a "
+                                "neuron with a membrane potential")
+        v0.extend(vm - el if pop.model in ("iaf_psc_alpha", "iaf_psc_exp") else vm)
         tmi.extend([1.0 / params["tau_minus"]] * pop.size)
     n = offset
 
@@ -323,7 +330,8 @@ def build_layout(plan: NetworkPlan) -> Layout:
         resolution_ms=h, tics_per_step=tics, n_neurons=n, n_channels=channels,
         pop_slice=pop_slice, pop_model=pop_model,
         e_l=np.asarray(e_l, dtype=float), model=np.asarray(models, dtype=np.int64),
-        par=np.asarray(rows, dtype=float).reshape(n, N_PAR), v0=np.asarray(v0, dtype=float),
+        prow=np.asarray(prow, dtype=np.int64),
+        par=np.asarray(rows, dtype=float).reshape(-1, N_PAR), v0=np.asarray(v0, dtype=float),
         tau_minus_inv=np.asarray(tmi, dtype=float), has_hist=has_hist,
         src_ptr=src_ptr, c_post=c_post, c_w=c_w, c_d=c_d, c_kind=c_kind, c_set=c_set,
         c_rport=c_rport, c_vt=c_owner,

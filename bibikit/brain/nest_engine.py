@@ -57,9 +57,13 @@ class NestEngine(Engine):
         self._step = 0
         self._pops = {p.name: nest.Create(p.model, p.size, params=dict(p.params) or None)
                       for p in plan.populations}
+        for p in plan.populations:
+            if p.v_init is not None:
+                self._pops[p.name].set(V_m=np.asarray(p.v_init, dtype=float).tolist())
         self._recorders = nest.Create("spike_recorder", len(self._pops))
+        probe_delay = self._layout.min_delay * self._h  # so recording keeps NEST's min_delay
         for rec, pop in zip(self._recorders, self._pops.values(), strict=True):
-            nest.Connect(pop, rec)
+            nest.Connect(pop, rec, syn_spec={"delay": probe_delay})
         vts = {}
         for vt in plan.volume_transmitters:
             node = nest.Create("volume_transmitter",

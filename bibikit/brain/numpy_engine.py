@@ -47,7 +47,7 @@ class NumpyEngine(Engine):
         self._vm = lay.v0.copy()
         self._refr = np.zeros(n, np.int64)
         self._syn = [np.zeros(n) for _ in range(5)]  # x1, dx1, x2, dx2, y0
-        self._buffers = [np.zeros((n, ring)) for _ in range(3)]  # ex, in, current
+        self._buffers = [np.zeros((ring, n)) for _ in range(3)]  # ex, in, current
         self._w = lay.c_w.copy()
         self._plastic = [np.zeros(n_conn) for _ in range(4)]  # kplus, c, n, t_last (ms)
         self._tlast_step = np.zeros(n_conn, np.int64)
@@ -125,7 +125,7 @@ class NumpyEngine(Engine):
         out_node, out_stamp, out_mult = self._out
         count = self._kernel.run(
             self._step, steps, lay.min_delay, lay.resolution_ms, lay.tics_per_step,
-            COND_SUBSTEPS, lay.model, lay.par, self._vm, self._refr, x1, dx1, x2, dx2, y0,
+            COND_SUBSTEPS, lay.model, lay.prow, lay.par, self._vm, self._refr, x1, dx1, x2, dx2, y0,
             bex, binh, bcur, lay.src_ptr, lay.c_post, self._w, lay.c_d, lay.c_kind, lay.c_set,
             lay.c_rport, lay.c_vt, lay.spar, kplus, cel, nda, tlast, self._tlast_step,
             self._didx, self._fac, lay.has_hist, self._kminus, self._last_spk,

@@ -26,12 +26,15 @@ class PopulationPlan:
             ``parrot_neuron``).
         size: number of neurons.
         params: NEST parameter names to values (NEST units); missing ones take NEST's defaults.
+        v_init: initial membrane potential per neuron (mV), e.g. drawn by bibikit; overrides
+            ``params["V_m"]`` (not for parrot_neuron).
     """
 
     name: str
     model: str
     size: int
     params: Mapping[str, float] = field(default_factory=dict)
+    v_init: np.ndarray | None = None
 
 
 @dataclass(frozen=True)

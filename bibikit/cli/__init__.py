@@ -55,7 +55,7 @@ def main() -> None:
         sys.exit(130)
     except typer.Exit as done:
         sys.exit(done.exit_code)
-    except (typer.Abort,):
+    except typer.Abort:
         sys.exit(130)
     except Exception as error:  # click usage errors
         import click

@@ -39,7 +39,9 @@ def _open(path: str | Path):
         raise RecordingError(f"{path}: cannot open recording: {error.strerror}") from None
 
 
-def _raw_messages(path: str | Path, *, validate_crcs: bool = False) -> Iterator[tuple[str, int, bytes]]:
+def _raw_messages(
+    path: str | Path, *, validate_crcs: bool = False
+) -> Iterator[tuple[str, int, bytes]]:
     with _open(path) as stream:
         try:
             reader = make_reader(stream, validate_crcs=validate_crcs)

@@ -78,6 +78,11 @@ class Recorder:
         return self._result is not None
 
     @property
+    def digest(self) -> str:
+        """The digest of the messages written so far (the final one once closed)."""
+        return self._result if self._result is not None else self._digest.hexdigest()
+
+    @property
     def message_count(self) -> int:
         """Messages written so far."""
         return self._digest.count

@@ -285,7 +285,10 @@ def _world(spec: Spec, experiment: m.Experiment, bibi: m.Bibi) -> Any:
         ),
         joint_motors=tuple(
             w.JointMotorPlan(a.topic, tuple(a.joints), mode, a.max_torque, _where(spec, a))
-            for mode, a in (("velocity", actuators.joint_velocity), ("torque", actuators.joint_torque))
+            for mode, a in (
+                ("velocity", actuators.joint_velocity),
+                ("torque", actuators.joint_torque),
+            )
             if a
         ),
         falls=tuple(

@@ -20,7 +20,7 @@ import time
 from collections import Counter
 from pathlib import Path
 from types import TracebackType
-from typing import Any
+from typing import Any, Self
 
 from bibikit.brain import get_engine
 from bibikit.errors import UserError
@@ -205,7 +205,7 @@ class Experiment:
             self._engine.close()
         return digest
 
-    def __enter__(self) -> Experiment:
+    def __enter__(self) -> Self:
         return self
 
     def __exit__(

@@ -218,7 +218,7 @@ class _Checks:
                     "physics step",
                 )
             )
-        for path, step, what in steps:
+        for _, step, what in steps:
             try:
                 steps_per(ms_to_ns(b.timestep), ms_to_ns(step))
             except ValueError:

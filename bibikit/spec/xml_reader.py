@@ -211,7 +211,8 @@ def parse_xml(data: bytes, file: str) -> Parsed:
     reader.error(
         reader.loc(root),
         (),
-        f"root element <{q.localname}> in namespace '{q.namespace}' is neither an NRP ExD nor a BIBI",
+        f"root element <{q.localname}> in namespace '{q.namespace}' is neither an NRP ExD "
+        "nor a BIBI",
         f'use <ExD xmlns="{EXD_NS}"> or <bibi xmlns="{BIBI_NS}">',
     )
     return Parsed(None, reader.where, reader.problems)

@@ -15,6 +15,8 @@ from bibikit.spec.diagnostics import Diagnostic, Location, make
 from bibikit.spec.sourcemap import PathKey, SourceMap, dotted
 
 MAX_NODES = 200_000
+MAX_ALIAS_VISITS = 10_000
+_PLAIN_TAGS = ("tag:yaml.org,2002:map", "tag:yaml.org,2002:seq")
 
 
 class MarkedLoader(yaml.SafeLoader):
@@ -32,6 +34,24 @@ class Parsed:
 
 class _TooLarge(Exception):
     pass
+
+
+class _Counter:
+    """Nodes built so far, and how often an aliased node was reached again (alias bombs)."""
+
+    def __init__(self) -> None:
+        self.nodes = 0
+        self.alias_visits = 0
+        self.seen: set[int] = set()
+
+    def visit(self, node: yaml.Node) -> None:
+        self.nodes += 1
+        if id(node) in self.seen:
+            self.alias_visits += 1
+        else:
+            self.seen.add(id(node))
+        if self.nodes > MAX_NODES or self.alias_visits > MAX_ALIAS_VISITS:
+            raise _TooLarge
 
 
 def _mark(file: str, node: yaml.Node) -> Location:
@@ -57,7 +77,7 @@ def parse_yaml(text: str, file: str) -> Parsed:
     if root is None:
         return Parsed({}, where)
     problems: list[Diagnostic] = []
-    counter = [0]
+    counter = _Counter()
     constructor = MarkedLoader("")
     try:
         data = _build(root, (), file, where, problems, constructor, counter)
@@ -69,7 +89,8 @@ def parse_yaml(text: str, file: str) -> Parsed:
                 make(
                     Location(file),
                     "",
-                    f"YAML document expands to more than {MAX_NODES} nodes (alias bomb?)",
+                    "YAML document too large: more than "
+                    f"{MAX_NODES} nodes or {MAX_ALIAS_VISITS} alias expansions (alias bomb?)",
                 )
             ],
         )
@@ -83,11 +104,19 @@ def _build(
     where: SourceMap,
     problems: list[Diagnostic],
     constructor: yaml.SafeLoader,
-    counter: list[int],
+    counter: _Counter,
 ) -> Any:
-    counter[0] += 1
-    if counter[0] > MAX_NODES:
-        raise _TooLarge
+    counter.visit(node)
+    if isinstance(node, yaml.CollectionNode) and node.tag not in _PLAIN_TAGS:
+        problems.append(
+            make(
+                _mark(file, node),
+                dotted(path),
+                f"unsupported YAML tag '{node.tag}'",
+                "specs use plain YAML: mappings, lists, strings and numbers",
+            )
+        )
+        return None
     if isinstance(node, yaml.MappingNode):
         out: dict[Any, Any] = {}
         for key_node, value_node in node.value:

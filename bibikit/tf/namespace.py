@@ -97,7 +97,8 @@ def build_globals(
     return {
         "__builtins__": tf_builtins, "__name__": f"bibikit_tf_{tf_name}", "__file__": filename,
         "nrp": nrp, "Topic": Topic, "geometry_msgs": geometry_msgs, "sensor_msgs": sensor_msgs,
-        "std_msgs": std_msgs, "cle_ros_msgs": cle_ros_msgs, "np": seeded_numpy, "numpy": seeded_numpy, "random": python_random,
+        "std_msgs": std_msgs, "cle_ros_msgs": cle_ros_msgs, "np": seeded_numpy,
+        "numpy": seeded_numpy, "random": python_random,
         "hbp_nrp_cle": hbp_nrp_cle, "clientLogger": logger, "Point": geometry.Point,
         "Pose": geometry.Pose, "Quaternion": geometry.Quaternion, "Float32": std.Float32,
         "Int32": std.Int32, "String": std.String,

@@ -19,7 +19,7 @@ from bibikit.seeding import stream
 from bibikit.tf.device_base import NEVER, Device, PlanAdditions, by_population, connection
 
 _CONNECTION = frozenset({"weight", "delay", "receptor_type", "connector", "synapse_type",
-                         "label", "source", "rng"})
+                         "label"})
 # PyNN names of the integrator neuron's parameters → (NEST name, factor to NEST units)
 _PYNN_NEURON = {"cm": ("C_m", 1000.0), "tau_m": ("tau_m", 1.0), "v_rest": ("E_L", 1.0),
                 "tau_syn_E": ("tau_syn_ex", 1.0), "tau_syn_I": ("tau_syn_in", 1.0),
@@ -87,8 +87,9 @@ class LeakyIntegratorAlpha(_IntegratorSink):
     type_name = "leaky_integrator_alpha"
     allowed = _CONNECTION | set(_PYNN_NEURON)
     model = "iaf_psc_alpha"
-    neuron_defaults: ClassVar[dict[str, float]] = {"C_m": 1000.0, "tau_m": 10.0, "tau_syn_ex": 2.0, "tau_syn_in": 2.0,
-                       "E_L": 0.0, "t_ref": 0.1, "I_e": 0.0}
+    neuron_defaults: ClassVar[dict[str, float]] = {
+        "C_m": 1000.0, "tau_m": 10.0, "tau_syn_ex": 2.0, "tau_syn_in": 2.0, "E_L": 0.0,
+        "t_ref": 0.1, "I_e": 0.0}
 
     @property
     def voltage(self) -> Any:
@@ -103,8 +104,9 @@ class LeakyIntegratorExp(_IntegratorSink):
     type_name = "leaky_integrator_exp"
     allowed = _CONNECTION | set(_PYNN_NEURON)
     model = "iaf_psc_exp"
-    neuron_defaults: ClassVar[dict[str, float]] = {"C_m": 1000.0, "tau_m": 20.0, "tau_syn_ex": 0.5, "tau_syn_in": 0.5,
-                       "E_L": 0.0, "t_ref": 0.1, "I_e": 0.0}
+    neuron_defaults: ClassVar[dict[str, float]] = {
+        "C_m": 1000.0, "tau_m": 20.0, "tau_syn_ex": 0.5, "tau_syn_in": 0.5, "E_L": 0.0,
+        "t_ref": 0.1, "I_e": 0.0}
     default_delay = None
 
     def delays(self, n: int) -> np.ndarray:

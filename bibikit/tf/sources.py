@@ -27,7 +27,7 @@ from bibikit.tf.device_base import (
 from bibikit.tf.poisson import poisson_trains
 
 _CONNECTION = frozenset({"weight", "delay", "receptor_type", "connector", "synapse_type",
-                         "label", "source", "rng"})
+                         "label"})
 
 
 class Source(Device):
@@ -45,7 +45,7 @@ class PoissonSource(Source):
 
     type_name = "poisson"
     attributes = ("rate",)
-    allowed = _CONNECTION | {"rate", "n", "start", "duration", "stop"}
+    allowed = _CONNECTION | {"rate", "start", "duration", "stop"}
 
     def __init__(self, *args: Any, **kwargs: Any) -> None:
         super().__init__(*args, **kwargs)
@@ -106,7 +106,8 @@ def poisson_trains_window(
 
 
 class _CurrentSource(Source):
-    """A current injected into every selected neuron (no synapse), one value per element."""
+    """A current injected into every selected neuron (no synapse), one value per element,
+    on from ``start`` to ``stop`` (ms; checked at the start of each period)."""
 
     def add_to_plan(self, additions: PlanAdditions) -> None:
         self.inputs: list[tuple[str, np.ndarray]] = []  # (input name, element of each post)
@@ -121,7 +122,10 @@ class _CurrentSource(Source):
 
     def push(self, engine: Any, start_step: int, n_steps: int, t_s: float) -> None:
         period_s = n_steps * self.context.resolution_ms / 1000.0
-        currents = self.element_currents(t_s, period_s) if self.active else np.zeros(len(self))
+        t_ms = start_step * self.context.resolution_ms
+        on = float(self.params.get("start", 0.0)) <= t_ms < float(self.params.get("stop", math.inf))
+        currents = (self.element_currents(t_s, period_s) if self.active and on
+                    else np.zeros(len(self)))
         for name, owners in self.inputs:
             engine.set_currents(name, currents[owners])
 
@@ -131,7 +135,7 @@ class DCSource(_CurrentSource):
 
     type_name = "dc_source"
     attributes = ("amplitude",)
-    allowed = frozenset({"amplitude", "start", "stop", "parrot", "label"})
+    allowed = frozenset({"amplitude", "start", "stop", "label"})
 
     def __init__(self, *args: Any, **kwargs: Any) -> None:
         super().__init__(*args, **kwargs)
@@ -169,7 +173,7 @@ class NCSource(_CurrentSource):
 
     type_name = "nc_source"
     attributes = ("mean", "stdev")
-    allowed = frozenset({"mean", "stdev", "std", "dt", "start", "stop", "label"})
+    allowed = frozenset({"mean", "stdev", "std", "start", "stop", "label"})
 
     def __init__(self, *args: Any, **kwargs: Any) -> None:
         super().__init__(*args, **kwargs)

@@ -3,4 +3,19 @@
 ``World`` (in ``bibikit.world.world``) builds terrain and robot from a ``WorldPlan``
 (``bibikit.world.plan``), steps physics, reads sensors, applies actuator commands and reports
 events. ``bibikit.world.baseline`` is the classical PD balancer, free of pybullet.
+
+``from bibikit.world import World`` works, but pybullet is imported only then: importing
+``bibikit.world.plan`` or ``bibikit.world.baseline`` stays light.
 """
+
+from __future__ import annotations
+
+from typing import Any
+
+
+def __getattr__(name: str) -> Any:
+    if name in ("World", "WorldError"):
+        from bibikit.world import errors, world
+
+        return world.World if name == "World" else errors.WorldError
+    raise AttributeError(f"module 'bibikit.world' has no attribute {name!r}")

@@ -60,8 +60,15 @@ class TrialResult:
 def pushed_plan(
     push_force_n: float, every_s: float, tilt: float, noise: bool, model: Path | None = None
 ) -> WorldPlan:
-    """The reference plan with pushes on the top mass and, optionally, the IMU noise of the
-    learning design (σ 0.002 rad, 0.02 rad/s) and another model file."""
+    """The reference plan for a trial.
+
+    Args:
+        push_force_n: forward push (N) on the top mass for 0.1 s every ``every_s`` s (0: none).
+        every_s: push period (s), first push at ``every_s``.
+        tilt: resets after a fall tilt the robot by U(−tilt, tilt) (rad).
+        noise: IMU noise of the learning design (σ 0.002 rad, 0.02 rad/s).
+        model: another model file of the balancer (default: its URDF).
+    """
     pushes = ()
     if push_force_n:
         pushes = (
@@ -96,7 +103,12 @@ def run_trial(
     stop_at_first_fall: bool = False,
     model: Path | None = None,
 ) -> TrialResult:
-    """Run ``controller`` on the balancer for ``duration_s`` s and score it."""
+    """Run ``controller`` on the balancer for ``duration_s`` s and score it.
+
+    The robot starts tilted by ``initial_tilt`` (rad); RMS values are of the true pitch and
+    pitch rate after ``settle_s`` s; each period the controller sees the IMU reading of the
+    end of the previous one, and its command acts during the next.
+    """
     plan = pushed_plan(push_force_n, push_every_s, initial_tilt, noise, model)
     period_ns = period_ms * 1_000_000
     falls = pushes = 0

@@ -10,6 +10,7 @@ deterministic; creation order is fixed: ground, walls, robot).
 from __future__ import annotations
 
 import hashlib
+import math
 from difflib import get_close_matches
 from typing import Any, Self
 
@@ -122,6 +123,12 @@ class World:
         self._check_topics()
         for fall in plan.falls:
             check_positive(fall.threshold, f"fall threshold on {fall.angle} (rad)", fall.where)
+            if fall.threshold >= math.pi / 2:
+                raise WorldError(
+                    f"fall threshold {fall.threshold} rad is not below π/2"
+                    + (f" (defined at {fall.where})" if fall.where else ""),
+                    hint="Euler pitch never exceeds π/2; use e.g. 0.5 rad",
+                )
             check_positive(fall.reset_tilt, "fall reset_tilt (rad)", fall.where, allow_zero=True)
         self._pushes = [self._push(push) for push in plan.pushes]
         self._pushing = [False] * len(self._pushes)

@@ -120,7 +120,9 @@ def test_exception_finishes_the_file_with_the_status(tmp_path):
 def test_close_twice_returns_the_same_digest(tmp_path):
     recorder = Recorder(tmp_path / "run.mcap", manifest={})
     recorder.event(0, "reset", {"tilt": 0.01})
-    assert recorder.close() == recorder.close()
+    before = recorder.digest
+    digest = recorder.close()
+    assert digest == recorder.close() == recorder.digest != before
     with pytest.raises(RuntimeError):
         recorder.event(1, "late")
 

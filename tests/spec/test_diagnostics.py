@@ -18,77 +18,115 @@ from .cases import CASES
 EXPECTED: dict[str, list[str]] = {
     "unknown_key": [
         "{d}/s.yaml:4:9: error: missing required field 'size' (at bibi.brain.populations[0].size)",
-        "{d}/s.yaml:4:41: error: unknown field 'sise' (at bibi.brain.populations[0].sise)\n  hint: did you mean 'size'?",
+        "{d}/s.yaml:4:41: error: unknown field 'sise' (at "
+        "bibi.brain.populations[0].sise)\n  hint: did you mean 'size'?",
     ],
     "wrong_type": [
-        "{d}/s.yaml:3:3: error: seed: input should be a valid integer, unable to parse string as an integer, got 'many' (at experiment.seed)",
+        "{d}/s.yaml:3:3: error: seed: input should be a valid integer, unable to parse "
+        "string as an integer, got 'many' (at experiment.seed)",
     ],
     "missing_required": [
         "{d}/s.yaml:1:1: error: missing required field 'name' (at experiment.name)",
     ],
     "not_positive": [
-        "{d}/s.yaml:4:5: error: resolution: input should be greater than 0, got -0.1 (at bibi.brain.resolution)",
+        "{d}/s.yaml:4:5: error: resolution: input should be greater than 0, got -0.1 "
+        "(at bibi.brain.resolution)",
     ],
     "not_multiple": [
-        "{d}/s.yaml:2:3: error: the control period 20 ms is not an integer multiple of the brain resolution 0.3 ms (at bibi.timestep)\n  hint: use a brain resolution that divides 20 ms",
+        "{d}/s.yaml:2:3: error: the control period 20 ms is not an integer multiple of "
+        "the brain resolution 0.3 ms (at bibi.timestep)\n  hint: use a brain resolution "
+        "that divides 20 ms",
     ],
     "physics_not_multiple": [
-        "{d}/s.yaml:6:3: error: the control period 20 ms is not an integer multiple of the physics step 3 ms (at bibi.timestep)\n  hint: use a physics step that divides 20 ms",
+        "{d}/s.yaml:6:3: error: the control period 20 ms is not an integer multiple of "
+        "the physics step 3 ms (at bibi.timestep)\n  hint: use a physics step that "
+        "divides 20 ms",
     ],
     "slice_out_of_range": [
-        "{d}/s.yaml:6:19: error: slice a[2:9] is out of range for 'a' (4 neurons) (at bibi.brain.projections[0].source)\n  hint: bounds must be in [0, 4]",
+        "{d}/s.yaml:6:19: error: slice a[2:9] is out of range for 'a' (4 neurons) (at "
+        "bibi.brain.projections[0].source)\n  hint: bounds must be in [0, 4]",
     ],
     "unknown_population": [
-        "{d}/s.yaml:6:19: error: unknown population 'sensor' (at bibi.brain.projections[0].source)\n  hint: did you mean 'sensors'?",
+        "{d}/s.yaml:6:19: error: unknown population 'sensor' (at "
+        "bibi.brain.projections[0].source)\n  hint: did you mean 'sensors'?",
     ],
     "unknown_volume_transmitter": [
-        "{d}/s.yaml:11:49: error: unknown volume transmitter 'vtt' (at bibi.brain.projections[0].synapse.volume_transmitter)\n  hint: did you mean 'vt'?",
+        "{d}/s.yaml:11:49: error: unknown volume transmitter 'vtt' (at "
+        "bibi.brain.projections[0].synapse.volume_transmitter)\n  hint: did you mean "
+        "'vt'?",
     ],
     "unknown_model": [
-        "{d}/s.yaml:4:19: error: unknown neuron model 'iaf_psc_alfa' (at bibi.brain.populations[0].model)\n  hint: did you mean 'iaf_psc_alpha'?",
+        "{d}/s.yaml:4:19: error: unknown neuron model 'iaf_psc_alfa' (at "
+        "bibi.brain.populations[0].model)\n  hint: did you mean 'iaf_psc_alpha'?",
     ],
     "unknown_param": [
-        "{d}/s.yaml:4:59: error: 'tau_mem' is not a parameter of iaf_psc_alpha (at bibi.brain.populations[0].params.tau_mem)\n  hint: did you mean 'tau_m'?",
+        "{d}/s.yaml:4:59: error: 'tau_mem' is not a parameter of iaf_psc_alpha (at "
+        "bibi.brain.populations[0].params.tau_mem)\n  hint: did you mean 'tau_m'?",
     ],
     "duplicate_name": [
-        "{d}/s.yaml:5:10: error: duplicate population name 'a' (at bibi.brain.populations[1].name)\n  hint: first defined at {d}/s.yaml:4:10",
+        "{d}/s.yaml:5:10: error: duplicate population name 'a' (at "
+        "bibi.brain.populations[1].name)\n  hint: first defined at {d}/s.yaml:4:10",
     ],
     "missing_file": [
-        "{d}/s.yaml:3:15: error: robot model 'robot.urdf' does not exist (at bibi.bodies[0].robot.model)",
+        "{d}/s.yaml:3:15: error: robot model 'robot.urdf' does not exist (at "
+        "bibi.bodies[0].robot.model)",
     ],
     "escaping_reference": [
-        "{d}/s.yaml:3:22: error: transfer function file reference escapes the spec folder: '../outside.py' leads outside the spec folder '{d}' (at bibi.transfer_functions[0].src)\n  hint: keep every file of a spec inside the folder of its .exc/.yaml",
+        "{d}/s.yaml:3:22: error: transfer function file reference escapes the spec "
+        "folder: '../outside.py' leads outside the spec folder '{d}' (at "
+        "bibi.transfer_functions[0].src)\n  hint: keep every file of a spec inside the "
+        "folder of its .exc/.yaml",
     ],
     "absolute_reference": [
-        "{d}/s.yaml:3:15: error: robot model reference escapes the spec folder: '/etc/passwd' is an absolute path (at bibi.bodies[0].robot.model)\n  hint: keep every file of a spec inside the folder of its .exc/.yaml",
+        "{d}/s.yaml:3:15: error: robot model reference escapes the spec folder: "
+        "'/etc/passwd' is an absolute path (at bibi.bodies[0].robot.model)\n  hint: "
+        "keep every file of a spec inside the folder of its .exc/.yaml",
     ],
     "tf_syntax": [
-        "{d}/tf.py:2:11: error: transfer function does not parse: '(' was never closed (at bibi.transfer_functions[0])",
+        "{d}/tf.py:2:11: error: transfer function does not parse: '(' was never closed "
+        "(at bibi.transfer_functions[0])",
     ],
     "tf_rules": [
-        "{d}/tf.py:1:2: error: @Robot2Neuron of 'bad' must be the innermost decorator (at bibi.transfer_functions[0])\n  hint: put it directly above 'def', below every @nrp.Map... decorator",
-        "{d}/tf.py:2:2: error: @MapSpikeSource maps 'src', which is not a parameter of 'bad' (at bibi.transfer_functions[0])\n  hint: parameters: source",
-        "{d}/tf.py:3:1: error: parameter 'source' of 'bad' is not mapped (at bibi.transfer_functions[0])\n  hint: add @nrp.Map...('source', ...) above the function",
-        "{d}/tf.py:3:1: error: the first parameter of transfer function 'bad' must be 't' (at bibi.transfer_functions[0])\n  hint: def bad(t, ...): t is the simulation time (s)",
+        "{d}/tf.py:1:2: error: @Robot2Neuron of 'bad' must be the innermost decorator "
+        "(at bibi.transfer_functions[0])\n  hint: put it directly above 'def', below "
+        "every @nrp.Map... decorator",
+        "{d}/tf.py:2:2: error: @MapSpikeSource maps 'src', which is not a parameter of "
+        "'bad' (at bibi.transfer_functions[0])\n  hint: parameters: source",
+        "{d}/tf.py:3:1: error: parameter 'source' of 'bad' is not mapped (at "
+        "bibi.transfer_functions[0])\n  hint: add @nrp.Map...('source', ...) above the "
+        "function",
+        "{d}/tf.py:3:1: error: the first parameter of transfer function 'bad' must be "
+        "'t' (at bibi.transfer_functions[0])\n  hint: def bad(t, ...): t is the "
+        "simulation time (s)",
     ],
     "unknown_xml_element": [
-        "{d}/s.bibi:3:3: error: unknown element <brainModell> (at bibi)\n  hint: did you mean 'brainModel'?",
+        "{d}/s.bibi:3:3: error: unknown element <brainModell> (at bibi)\n  hint: did "
+        "you mean 'brainModel'?",
     ],
     "unknown_xml_attribute": [
-        "{d}/s.exc:3:21: warning: Gazebo world 'w.sdf' (not present: NRP models lived in the NRP Models repository): bibikit does not load Gazebo worlds; it builds a pybullet world from bk:world (at experiment.environment.src)",
-        "{d}/s.exc:4:16: error: unknown attribute 'robotID' on <robotPose> (at experiment.environment.robot_poses[0])\n  hint: did you mean 'robotId'?",
+        "{d}/s.exc:3:21: warning: Gazebo world 'w.sdf' (not present: NRP models lived "
+        "in the NRP Models repository): bibikit does not load Gazebo worlds; it builds "
+        "a pybullet world from bk:world (at experiment.environment.src)",
+        "{d}/s.exc:4:16: error: unknown attribute 'robotID' on <robotPose> (at "
+        "experiment.environment.robot_poses[0])\n  hint: did you mean 'robotId'?",
     ],
     "xml_range_out_of_brain": [
-        "{d}/s.bibi:5:5: error: selector of 'view' reaches index 7, but the brain has 5 neurons (at bibi.brain_model.populations[0])\n  hint: indices must be in [0, 5)",
+        "{d}/s.bibi:5:5: error: selector of 'view' reaches index 7, but the brain has "
+        "5 neurons (at bibi.brain_model.populations[0])\n  hint: indices must be in [0, "
+        "5)",
     ],
     "unknown_signal": [
-        "{d}/s.yaml:9:43: error: unknown signal 'eror' (at bibi.transfer_functions[1].signal)\n  hint: did you mean 'error'?",
+        "{d}/s.yaml:9:43: error: unknown signal 'eror' (at "
+        "bibi.transfer_functions[1].signal)\n  hint: did you mean 'error'?",
     ],
     "unknown_topic": [
-        "{d}/s.yaml:12:44: error: unknown topic '/robot/imu' (at bibi.transfer_functions[0].terms[0].topic)\n  hint: did you mean '/robot/imu_data'?",
+        "{d}/s.yaml:12:44: error: unknown topic '/robot/imu' (at "
+        "bibi.transfer_functions[0].terms[0].topic)\n  hint: did you mean "
+        "'/robot/imu_data'?",
     ],
     "unknown_robot_id": [
-        "{d}/s.yaml:4:12: error: unknown robot id 'robt' (at experiment.events.fall.robot_id)\n  hint: did you mean 'robot'?",
+        "{d}/s.yaml:4:12: error: unknown robot id 'robt' (at "
+        "experiment.events.fall.robot_id)\n  hint: did you mean 'robot'?",
     ],
     "recording_unknown_projection": [
         "{d}/s.yaml:8:15: error: unknown projection 'main' (at bibi.recording.weights[0])",
@@ -97,13 +135,17 @@ EXPECTED: dict[str, list[str]] = {
         "{d}/s.yaml:3:1: error: YAML syntax: expected ',' or ']', but got '<stream end>'",
     ],
     "xml_syntax": [
-        "{d}/s.bibi:3:2: error: XML syntax: Premature end of data in tag bibi line 1, line 3, column 1",
+        "{d}/s.bibi:3:2: error: XML syntax: Premature end of data in tag bibi line 1, "
+        "line 3, column 1",
     ],
     "dopamine_without_vt": [
-        "{d}/s.yaml:6:41: error: stdp_dopamine_synapse needs a volume_transmitter (at bibi.brain.projections[0].synapse)\n  hint: name one of bibi.brain.volume_transmitters",
+        "{d}/s.yaml:6:41: error: stdp_dopamine_synapse needs a volume_transmitter (at "
+        "bibi.brain.projections[0].synapse)\n  hint: name one of "
+        "bibi.brain.volume_transmitters",
     ],
     "unknown_kind": [
-        "{d}/s.yaml:3:7: error: unknown kind 'gaussian_encodr' (at bibi.transfer_functions[0])\n  hint: did you mean 'gaussian_encoder'?",
+        "{d}/s.yaml:3:7: error: unknown kind 'gaussian_encodr' (at "
+        "bibi.transfer_functions[0])\n  hint: did you mean 'gaussian_encoder'?",
     ],
 }
 

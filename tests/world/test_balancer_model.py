@@ -13,7 +13,7 @@ from bibikit.world.plan import PosePlan, RobotPlan
 from bibikit.world.reference import balancer_model, balancer_plan
 from bibikit.world.trial import run_trial
 from bibikit.world.world import World
-from tests.world.conftest import PERIOD_NS
+from tests.world.helpers import PERIOD_NS
 
 
 def _numbers(text: str) -> list[float]:

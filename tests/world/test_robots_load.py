@@ -14,7 +14,7 @@ from bibikit.seeding import stream
 from bibikit.world.plan import JointMotorPlan, PosePlan, RobotPlan, WorldPlan
 from bibikit.world.reference import ROBOTS_DIR
 from bibikit.world.world import World
-from tests.world.conftest import PERIOD_NS
+from tests.world.helpers import PERIOD_NS
 
 MODELS = sorted(f for f in ROBOTS_DIR.glob("*/*") if f.suffix in (".urdf", ".sdf", ".xml"))
 # pybullet's SDF reader parses every cylinder <radius>/<length> as a vector too, and wants a

@@ -8,10 +8,18 @@ from pathlib import Path
 import pytest
 
 from bibikit.errors import UserError
-from bibikit.world.plan import FallPlan, ImuNoise, ImuPlan, PushPlan, RobotPlan
+from bibikit.world.plan import (
+    FallPlan,
+    ImuNoise,
+    ImuPlan,
+    PosePlan,
+    PushPlan,
+    RobotPlan,
+    WorldPlan,
+)
 from bibikit.world.reference import balancer_plan
 from bibikit.world.world import World
-from tests.world.conftest import PERIOD_NS
+from tests.world.helpers import PERIOD_NS
 
 
 def test_missing_model_names_the_file_and_the_spec_location(tmp_path: Path):
@@ -109,3 +117,37 @@ def test_bad_numbers_in_ports_and_events():
         World(balancer_plan(imus=noisy), seed=0)
     with pytest.raises(UserError, match="fall threshold on pitch"):
         World(balancer_plan(falls=(FallPlan(threshold=-1.0),)), seed=0)
+    with pytest.raises(UserError, match="not below π/2"):
+        World(balancer_plan(falls=(FallPlan(threshold=2.0),)), seed=0)
+
+
+MJCF_BODY = """
+    <body name="{name}" pos="{x} 0 0.5">
+      <geom type="box" size="0.05 0.05 0.05"/>
+      <body name="{name}_arm" pos="0 0 0.1">
+        <joint name="{name}_hinge" type="hinge" axis="0 1 0"/>
+        <geom type="capsule" size="0.02 0.05"/>
+      </body>
+    </body>"""
+
+
+def _mjcf(tmp_path: Path, names: list[str]) -> Path:
+    bodies = "".join(MJCF_BODY.format(name=n, x=i) for i, n in enumerate(names))
+    path = tmp_path / "model.xml"
+    path.write_text(f"<mujoco model='m'><worldbody>{bodies}</worldbody></mujoco>")
+    return path
+
+
+def test_an_mjcf_model_loads_and_steps(tmp_path: Path):
+    robot = RobotPlan(model=_mjcf(tmp_path, ["box"]), pose=PosePlan(z=0.5))
+    with World(WorldPlan(robot=robot), seed=0) as world:
+        assert "box_hinge" in world.body.joints
+        world.advance(10 * PERIOD_NS)
+        assert world.sensor_messages() == {}
+        assert world.state()[2] < 0.5  # it fell onto the ground
+
+
+def test_a_model_file_with_two_bodies_is_refused(tmp_path: Path):
+    robot = RobotPlan(model=_mjcf(tmp_path, ["a", "b"]))
+    with pytest.raises(UserError, match="holds 2 bodies, expected one model"):
+        World(WorldPlan(robot=robot), seed=0)

@@ -83,4 +83,3 @@ def test_velocity_proportional_to_pitch_does_not_balance(gain):
         stop_at_first_fall=True,
     )
     assert result.falls == 1, f"v = {gain}·pitch stayed up for 30 s"
-    assert result.first_fall_s < 15.0

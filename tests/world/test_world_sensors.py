@@ -11,7 +11,7 @@ from bibikit.msgs.sensor import Imu, JointState
 from bibikit.world.plan import ImuPlan, PosePlan, RobotPlan
 from bibikit.world.reference import balancer_model, balancer_plan
 from bibikit.world.world import World
-from tests.world.conftest import PERIOD_NS
+from tests.world.helpers import PERIOD_NS
 
 G = 9.81
 

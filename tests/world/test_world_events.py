@@ -9,7 +9,7 @@ from bibikit.world.events import PushSchedule
 from bibikit.world.plan import ArenaPlan, FallPlan, PosePlan, PushPlan, RobotPlan
 from bibikit.world.reference import balancer_model, balancer_plan
 from bibikit.world.world import World
-from tests.world.conftest import PERIOD_NS
+from tests.world.helpers import PERIOD_NS
 
 
 def _run_until_fall(world: World, max_periods: int = 100) -> list:

@@ -15,7 +15,7 @@ from bibikit.world.kinematics import wheel_speeds
 from bibikit.world.plan import JointMotorPlan
 from bibikit.world.reference import balancer_plan
 from bibikit.world.world import World
-from tests.world.conftest import PERIOD_NS
+from tests.world.helpers import PERIOD_NS
 
 
 def test_wheel_speeds_formula():

@@ -2,13 +2,16 @@
 
 from __future__ import annotations
 
+import subprocess
+import sys
+
 import numpy as np
 import pybullet as p
 
 from bibikit.world.plan import ImuNoise, ImuPlan
-from bibikit.world.reference import balancer_plan
+from bibikit.world.reference import ROBOTS_DIR, balancer_plan
 from bibikit.world.world import World
-from tests.world.conftest import PERIOD_NS, command_sequence, drive
+from tests.world.helpers import PERIOD_NS, command_sequence, drive
 
 
 def test_two_fresh_worlds_evolve_bit_identically():
@@ -78,3 +81,27 @@ def test_world_uses_its_own_client_and_closes_twice():
     world.close()
     world.close()
     assert not p.isConnected(physicsClientId=client)
+
+
+DIGEST_SCRIPT = """
+from bibikit.world.reference import ROBOTS_DIR, balancer_plan
+from bibikit.world.world import World
+from tests.world.helpers import command_sequence, drive
+with World(balancer_plan(), seed=9) as world:
+    drive(world, command_sequence(6, 50))
+    print(world.state_digest())
+"""
+
+
+def test_a_separate_process_reaches_the_same_digest():
+    with World(balancer_plan(), seed=9) as world:
+        drive(world, command_sequence(6, 50))
+        here = world.state_digest()
+    done = subprocess.run(
+        [sys.executable, "-c", DIGEST_SCRIPT],
+        check=True,
+        capture_output=True,
+        text=True,
+        cwd=ROBOTS_DIR.parent,
+    )
+    assert done.stdout.split()[-1] == here

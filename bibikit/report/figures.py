@@ -1,0 +1,132 @@
+"""The figures of a report, drawn with matplotlib's Agg backend into PNG files.
+
+One function per figure, each taking the run's time series and the file to write, so a report
+is a list of calls. matplotlib is imported here only, and this module only by the report
+builder, so ``import bibikit`` and ``bibikit validate`` never pay for it.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+import matplotlib
+
+matplotlib.use("Agg")
+
+import matplotlib.pyplot as plt  # noqa: E402  (after choosing the backend)
+import numpy as np  # noqa: E402
+
+from bibikit.report.series import RunSeries  # noqa: E402
+
+DPI = 100
+RASTER_WINDOW_S = 2.0
+FALL_BIN_S = 10.0
+
+
+def _save(figure: Any, path: Path) -> Path:
+    figure.tight_layout()
+    figure.savefig(path, dpi=DPI)
+    plt.close(figure)
+    return path
+
+
+def _mark_falls(ax: Any, fall_times_s: np.ndarray) -> None:
+    if fall_times_s.size:
+        ax.vlines(fall_times_s, 0, 1, transform=ax.get_xaxis_transform(), colors="tab:red",
+                  linestyles="dashed", linewidth=0.8, label="fall")
+
+
+def orientation(series: RunSeries, path: Path) -> Path:
+    """Roll, pitch and yaw over the run with every fall marked (the seed paper's Fig. 6)."""
+    figure, ax = plt.subplots(figsize=(10, 4))
+    t = series.imu_times_s
+    for values, label in ((series.roll, "roll"), (series.pitch, "pitch"), (series.yaw, "yaw")):
+        ax.plot(t, values, linewidth=0.8, label=label)
+    _mark_falls(ax, series.fall_times_s)
+    ax.set_xlabel("simulated time (s)")
+    ax.set_ylabel("orientation (rad)")
+    ax.set_xlim(0, max(series.duration_s, 1e-9))
+    ax.set_title("Robot orientation")
+    ax.legend(loc="upper right", fontsize="small")
+    return _save(figure, path)
+
+
+def _raster(ax: Any, series: RunSeries, start_s: float, stop_s: float) -> None:
+    offset = 0
+    ticks: list[float] = []
+    names: list[str] = []
+    for name, train in series.spikes.items():
+        size = int(train.neurons.max()) + 1 if train.neurons.size else 1
+        window = (train.times_s >= start_s) & (train.times_s < stop_s)
+        ax.scatter(train.times_s[window], train.neurons[window] + offset, marker="|", s=30,
+                   linewidths=0.8)
+        ticks.append(offset + (size - 1) / 2)
+        names.append(name)
+        offset += size
+        ax.axhline(offset - 0.5, color="0.85", linewidth=0.6)
+    ax.set_yticks(ticks, names, fontsize="small")
+    ax.set_ylim(-0.5, max(offset, 1) - 0.5)
+    ax.set_xlim(start_s, stop_s)
+    ax.set_xlabel("simulated time (s)")
+
+
+def spike_rasters(series: RunSeries, path: Path, window_s: float = RASTER_WINDOW_S) -> Path:
+    """Spike rasters of every recorded population over the first and the last ``window_s``
+    seconds: before and after training (the seed paper's Figs. 7 and 8)."""
+    figure, (first, last) = plt.subplots(2, 1, figsize=(10, 7))
+    end = series.duration_s
+    _raster(first, series, 0.0, min(window_s, end))
+    first.set_title(f"Spikes, first {window_s:g} s")
+    _raster(last, series, max(end - window_s, 0.0), end)
+    last.set_title(f"Spikes, last {window_s:g} s")
+    return _save(figure, path)
+
+
+def weights(series: RunSeries, path: Path) -> Path:
+    """The weight of every synapse of each recorded projection over the run."""
+    count = len(series.weights)
+    figure, axes = plt.subplots(count, 1, figsize=(10, 3.2 * count), squeeze=False)
+    for ax, (name, trace) in zip(axes[:, 0], series.weights.items(), strict=True):
+        ax.plot(trace.times_s, trace.weights, linewidth=0.7)
+        _mark_falls(ax, series.fall_times_s)
+        ax.set_title(f"{name}: {trace.weights.shape[1]} synapses")
+        ax.set_ylabel("weight")
+        ax.set_xlabel("simulated time (s)")
+        ax.set_xlim(0, max(series.duration_s, 1e-9))
+    return _save(figure, path)
+
+
+def _cumulative(ax: Any, fall_times_s: np.ndarray, duration_s: float, **style: Any) -> None:
+    times = np.concatenate(([0.0], np.sort(fall_times_s), [duration_s]))
+    counts = np.concatenate(([0], np.arange(1, fall_times_s.size + 1), [fall_times_s.size]))
+    ax.step(times, counts, where="post", **style)
+
+
+def falls(series: RunSeries, path: Path, bin_s: float = FALL_BIN_S) -> Path:
+    """Cumulative falls, and falls per ``bin_s`` seconds: the learning curve."""
+    figure, (total, binned) = plt.subplots(2, 1, figsize=(10, 5.5), sharex=True)
+    _cumulative(total, series.fall_times_s, series.duration_s)
+    total.set_ylabel("cumulative falls")
+    total.set_title("Falls over time")
+    edges = np.arange(0.0, series.duration_s + bin_s, bin_s)
+    counts, _ = np.histogram(series.fall_times_s, bins=edges)
+    binned.bar(edges[:-1], counts, width=bin_s, align="edge", edgecolor="white")
+    binned.set_ylabel(f"falls per {bin_s:g} s")
+    binned.set_xlabel("simulated time (s)")
+    binned.set_xlim(0, max(series.duration_s, 1e-9))
+    return _save(figure, path)
+
+
+def sweep_falls(runs: Sequence[tuple[str, RunSeries]], path: Path) -> Path:
+    """Cumulative falls over time of every run of a sweep on one plot (label → series)."""
+    figure, ax = plt.subplots(figsize=(10, 4.5))
+    for label, series in runs:
+        _cumulative(ax, series.fall_times_s, series.duration_s, label=label, linewidth=1.0)
+    ax.set_xlabel("simulated time (s)")
+    ax.set_ylabel("cumulative falls")
+    ax.set_title("Falls over time, every seed")
+    if runs:
+        ax.legend(loc="upper left", fontsize="small", ncol=2)
+    return _save(figure, path)
