@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import resource
 import statistics
 import subprocess
 import sys
@@ -34,23 +35,31 @@ _MODULES = (
 )
 
 
-def time_once(spec: Path) -> float:
-    """Wall seconds of one ``bibikit validate spec`` process."""
+def time_once(spec: Path) -> tuple[float, float]:
+    """Wall and CPU (user + system) seconds of one ``bibikit validate spec`` process; CPU time
+    is what a loaded machine does not inflate."""
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
     started = time.perf_counter()
     done = subprocess.run([sys.executable, "-c", _RUN, str(spec)], capture_output=True, check=False)
     elapsed = time.perf_counter() - started
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
     if done.returncode not in (0, 1):
         raise SystemExit(f"validate failed on {spec}: {done.stderr.decode()}")
-    return elapsed
+    cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
+    return elapsed, cpu
 
 
-def heavy_modules(spec: Path) -> list[str]:
-    """Forbidden modules a validate process imports."""
+def _modules(spec: Path) -> list[str]:
     done = subprocess.run(
         [sys.executable, "-c", _MODULES, str(spec)], capture_output=True, check=False
     )
     line = next(x for x in done.stdout.decode().splitlines() if x.startswith("MODULES"))
-    modules = line.split()[1:]
+    return line.split()[1:]
+
+
+def heavy_modules(spec: Path) -> list[str]:
+    """Forbidden modules a validate process imports."""
+    modules = _modules(spec)
     return sorted(m for m in modules if m.split(".")[0] in FORBIDDEN or m.startswith(FORBIDDEN))
 
 
@@ -65,16 +74,24 @@ def main() -> None:
     result: dict[str, object] = {"python_startup_s": round(baseline, 4), "budget_s": BUDGET_S}
     per_spec = {}
     for spec in specs:
-        times = [time_once(spec) for _ in range(args.repeat)]
+        runs = [time_once(spec) for _ in range(args.repeat)]
+        times = [wall for wall, _ in runs]
+        cpu = [c for _, c in runs]
         per_spec[spec.name] = {
             "median_s": round(statistics.median(times), 4),
             "min_s": round(min(times), 4),
+            "cpu_median_s": round(statistics.median(cpu), 4),
             "heavy_modules": heavy_modules(spec),
+            "imports_numpy": "numpy" in _modules(spec),
         }
         if not args.json:
-            print(f"{spec.name}: median {statistics.median(times):.3f} s, min {min(times):.3f} s")
+            print(
+                f"{spec.name}: wall median {statistics.median(times):.3f} s, "
+                f"min {min(times):.3f} s, CPU median {statistics.median(cpu):.3f} s"
+            )
     result["specs"] = per_spec
     result["within_budget"] = all(v["median_s"] <= BUDGET_S for v in per_spec.values())
+    result["cpu_within_budget"] = all(v["cpu_median_s"] <= BUDGET_S for v in per_spec.values())
     print(json.dumps(result))
 
 

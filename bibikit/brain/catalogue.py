@@ -68,7 +68,9 @@ def _p(default: float, unit: str, doc: str, positive: bool = False) -> Param:
     return Param(default=default, unit=unit, positive=positive, doc=doc)
 
 
-_TAU_MINUS = _p(20.0, "ms", "STDP depression time constant (NEST keeps it on the post neuron)", True)
+_TAU_MINUS = _p(
+    20.0, "ms", "STDP depression time constant (NEST keeps it on the post neuron)", True
+)
 
 _IAF_COMMON: dict[str, Param] = {
     "C_m": _p(250.0, "pF", "membrane capacitance", True),
@@ -178,9 +180,7 @@ def model(name: str, kind: ModelKind) -> ModelInfo:
     """
     table = _TABLES[kind]
     if name not in table:
-        raise UserError(
-            f"unknown {kind} model '{name}'", hint=_did_you_mean(name, list(table))
-        )
+        raise UserError(f"unknown {kind} model '{name}'", hint=_did_you_mean(name, list(table)))
     return table[name]
 
 

@@ -80,8 +80,10 @@ def connect(
         post = np.asarray(_take(rule, params, "post"), dtype=np.int64).reshape(-1)
         _no_more(rule, params)
         if pre.shape != post.shape:
-            raise UserError(f"explicit connections need as many pre as post indices, got "
-                            f"{pre.size} and {post.size}")
+            raise UserError(
+                f"explicit connections need as many pre as post indices, got "
+                f"{pre.size} and {post.size}"
+            )
         if pre.size and (pre.min() < 0 or pre.max() >= n_pre):
             raise UserError(f"explicit pre indices must be in [0, {n_pre - 1}]")
         if post.size and (post.min() < 0 or post.max() >= n_post):
@@ -94,8 +96,9 @@ def connect(
     return pre, post
 
 
-def draw(value: float | Mapping[str, Mapping[str, float]], n: int, rng: np.random.Generator
-         ) -> np.ndarray:
+def draw(
+    value: float | Mapping[str, Mapping[str, float]], n: int, rng: np.random.Generator
+) -> np.ndarray:
     """``n`` values: a constant, or draws from ``{"uniform": {"low": 8, "high": 20}}``,
     ``{"normal": {"mean", "std"}}`` or ``{"normal_clipped": {"mean", "std", "low", "high"}}``
     (values outside [low, high] are redrawn, as NEST's ``redraw`` does)."""
@@ -104,12 +107,13 @@ def draw(value: float | Mapping[str, Mapping[str, float]], n: int, rng: np.rando
     if isinstance(value, (int, float, np.integer, np.floating)):
         return np.full(n, float(value))
     if not isinstance(value, Mapping) or len(value) != 1:
-        raise UserError(f"expected a number or one distribution, got {value!r}",
-                        hint=f"distributions: {', '.join(DISTRIBUTIONS)}")
-    (kind, args), = value.items()
+        raise UserError(
+            f"expected a number or one distribution, got {value!r}",
+            hint=f"distributions: {', '.join(DISTRIBUTIONS)}",
+        )
+    ((kind, args),) = value.items()
     if kind not in DISTRIBUTIONS:
-        raise UserError(f"unknown distribution '{kind}'",
-                        hint=f"valid: {', '.join(DISTRIBUTIONS)}")
+        raise UserError(f"unknown distribution '{kind}'", hint=f"valid: {', '.join(DISTRIBUTIONS)}")
     names = DISTRIBUTIONS[kind]
     if not isinstance(args, Mapping) or set(args) != set(names):
         raise UserError(f"{kind} needs exactly {', '.join(names)}, got {args!r}")
@@ -135,8 +139,9 @@ def draw(value: float | Mapping[str, Mapping[str, float]], n: int, rng: np.rando
     return out
 
 
-def _choose(rng: np.random.Generator, n: int, fixed: np.ndarray, k: int, autapses: bool,
-            multapses: bool) -> np.ndarray:
+def _choose(
+    rng: np.random.Generator, n: int, fixed: np.ndarray, k: int, autapses: bool, multapses: bool
+) -> np.ndarray:
     """k partners in [0, n) for each element of ``fixed`` (grouped by k), without self-links
     when autapses are off and without repeats when multapses are off."""
     groups = fixed.size // k if k else 0
@@ -154,7 +159,7 @@ def _choose(rng: np.random.Generator, n: int, fixed: np.ndarray, k: int, autapse
         pool = np.arange(n, dtype=np.int64) if autapses else np.delete(np.arange(n), me)
         if pool.size < k:
             raise UserError(f"cannot draw {k} distinct partners from {pool.size} neurons")
-        out[g * k:(g + 1) * k] = rng.choice(pool, k, replace=False)
+        out[g * k : (g + 1) * k] = rng.choice(pool, k, replace=False)
     return out
 
 

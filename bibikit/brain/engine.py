@@ -89,5 +89,5 @@ class Engine(ABC):
     def settings(self) -> dict[str, Any]:
         """What the manifest records about this engine (version, threads, resolution, ...)."""
 
-    def close(self) -> None:
+    def close(self) -> None:  # noqa: B027  (optional hook: most engines hold nothing)
         """Release the simulator. Safe to call twice."""

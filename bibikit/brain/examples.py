@@ -22,8 +22,15 @@ from bibikit.brain.plan import (
 MOTOR = {"C_m": 250.0, "tau_m": 10.0, "V_th": -55.0, "t_ref": 2.0, "I_e": 300.0}
 """The seed design's motor neurons: biased 3 mV below threshold (reference.md)."""
 
-_DA_COMMON = {"A_plus": 0.002, "A_minus": 0.001, "tau_plus": 20.0, "tau_c": 300.0,
-              "tau_n": 100.0, "b": 0.1, "Wmin": 0.0}
+_DA_COMMON = {
+    "A_plus": 0.002,
+    "A_minus": 0.001,
+    "tau_plus": 20.0,
+    "tau_c": 300.0,
+    "tau_n": 100.0,
+    "b": 0.1,
+    "Wmin": 0.0,
+}
 
 
 def seed_network(rng: np.random.Generator) -> NetworkPlan:
@@ -43,26 +50,54 @@ def seed_network(rng: np.random.Generator) -> NetworkPlan:
         PopulationPlan("dopamine_mult", "parrot_neuron", 1),
     )
     projections = []
-    for part, size, wmax, init in (("main", 18, 300.0, (8.0, 20.0)),
-                                   ("mult", 6, 200.0, (5.0, 25.0))):
+    for part, size, wmax, init in (
+        ("main", 18, 300.0, (8.0, 20.0)),
+        ("mult", 6, 200.0, (5.0, 25.0)),
+    ):
         pre, post = connect("all_to_all", size, 1, rng)
         weight = draw({"uniform": {"low": init[0], "high": init[1]}}, pre.size, rng)
-        projections.append(ProjectionPlan(
-            f"learn_{part}", f"sensory_{part}", f"motor_{part}", pre, post, weight,
-            np.full(pre.size, 1.0), "stdp_dopamine_synapse", {**_DA_COMMON, "Wmax": wmax},
-            f"vt_{part}"))
-    inputs = tuple(_one_per_channel(name, name, size) for name, size in
-                   (("sensory_main", 18), ("sensory_mult", 6), ("dopamine_main", 1),
-                    ("dopamine_mult", 1)))
+        projections.append(
+            ProjectionPlan(
+                f"learn_{part}",
+                f"sensory_{part}",
+                f"motor_{part}",
+                pre,
+                post,
+                weight,
+                np.full(pre.size, 1.0),
+                "stdp_dopamine_synapse",
+                {**_DA_COMMON, "Wmax": wmax},
+                f"vt_{part}",
+            )
+        )
+    inputs = tuple(
+        _one_per_channel(name, name, size)
+        for name, size in (
+            ("sensory_main", 18),
+            ("sensory_mult", 6),
+            ("dopamine_main", 1),
+            ("dopamine_mult", 1),
+        )
+    )
     return NetworkPlan(
-        0.1, pops, tuple(projections),
-        (VolumeTransmitterPlan("vt_main", "dopamine_main"),
-         VolumeTransmitterPlan("vt_mult", "dopamine_mult")),
-        inputs)
+        0.1,
+        pops,
+        tuple(projections),
+        (
+            VolumeTransmitterPlan("vt_main", "dopamine_main"),
+            VolumeTransmitterPlan("vt_mult", "dopamine_mult"),
+        ),
+        inputs,
+    )
 
 
-def brunel_network(rng: np.random.Generator, n: int = 10_000, indegree: int = 100,
-                   model: str = "iaf_psc_alpha", plastic: bool = False) -> NetworkPlan:
+def brunel_network(
+    rng: np.random.Generator,
+    n: int = 10_000,
+    indegree: int = 100,
+    model: str = "iaf_psc_alpha",
+    plastic: bool = False,
+) -> NetworkPlan:
     """A balanced random network (Brunel 2000, model A): 80 % excitatory, 20 % inhibitory,
     ``indegree`` inputs per neuron (80 % E, 20 % I; 10,000 x 100 = 1,000,000 synapses),
     J_E = 40 pA, g = 5, delay 1.5 ms, a constant drive I_e = 400 pA and initial V_m drawn
@@ -73,24 +108,41 @@ def brunel_network(rng: np.random.Generator, n: int = 10_000, indegree: int = 10
     n_i = n - n_e
     c_e, c_i = indegree * 4 // 5, indegree - indegree * 4 // 5
     params = {"I_e": 400.0}
-    pops = (PopulationPlan("exc", model, n_e, params, rng.uniform(-70.0, -55.0, n_e)),
-            PopulationPlan("inh", model, n_i, params, rng.uniform(-70.0, -55.0, n_i)))
+    pops = (
+        PopulationPlan("exc", model, n_e, params, rng.uniform(-70.0, -55.0, n_e)),
+        PopulationPlan("inh", model, n_i, params, rng.uniform(-70.0, -55.0, n_i)),
+    )
     j_e, g, delay = 40.0, 5.0, 1.5
     projections = []
     for src, n_src, c, w in (("exc", n_e, c_e, j_e), ("inh", n_i, c_i, -g * j_e)):
         for tgt, n_tgt in (("exc", n_e), ("inh", n_i)):
-            pre, post = connect("fixed_indegree", n_src, n_tgt, rng, indegree=c,
-                                allow_autapses=src != tgt)
+            pre, post = connect(
+                "fixed_indegree", n_src, n_tgt, rng, indegree=c, allow_autapses=src != tgt
+            )
             stdp = plastic and src == tgt == "exc"
-            projections.append(ProjectionPlan(
-                f"{src}_{tgt}", src, tgt, pre, post, np.full(pre.size, w),
-                np.full(pre.size, delay), "stdp_synapse" if stdp else "static_synapse",
-                {"Wmax": 2 * j_e} if stdp else {}))
+            projections.append(
+                ProjectionPlan(
+                    f"{src}_{tgt}",
+                    src,
+                    tgt,
+                    pre,
+                    post,
+                    np.full(pre.size, w),
+                    np.full(pre.size, delay),
+                    "stdp_synapse" if stdp else "static_synapse",
+                    {"Wmax": 2 * j_e} if stdp else {},
+                )
+            )
     return NetworkPlan(0.1, pops, tuple(projections))
 
 
-def poisson_trains(rng: np.random.Generator, rates_hz: Sequence[float], after_step: int,
-                   steps: int, resolution_ms: float) -> list[np.ndarray]:
+def poisson_trains(
+    rng: np.random.Generator,
+    rates_hz: Sequence[float],
+    after_step: int,
+    steps: int,
+    resolution_ms: float,
+) -> list[np.ndarray]:
     """One Poisson train per rate for the steps (after_step, after_step + steps]: each step
     holds a spike with probability rate·h (at most one), as absolute int64 steps."""
     p = np.asarray(rates_hz, dtype=float)[:, None] * (resolution_ms * 1e-3)

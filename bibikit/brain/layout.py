@@ -9,7 +9,7 @@ computed here once, so the kernel only multiplies and adds.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -19,8 +19,12 @@ from bibikit.errors import UserError
 
 # neuron model codes and the columns of the per-neuron parameter table
 PSC_ALPHA, PSC_EXP, COND_ALPHA, PARROT = 0, 1, 2, 3
-MODEL_CODES = {"iaf_psc_alpha": PSC_ALPHA, "iaf_psc_exp": PSC_EXP,
-               "iaf_cond_alpha": COND_ALPHA, "parrot_neuron": PARROT}
+MODEL_CODES = {
+    "iaf_psc_alpha": PSC_ALPHA,
+    "iaf_psc_exp": PSC_EXP,
+    "iaf_cond_alpha": COND_ALPHA,
+    "parrot_neuron": PARROT,
+}
 N_PAR = 20
 # synapse kinds: static, stdp_synapse, stdp_dopamine_synapse, spike to a volume transmitter
 STATIC, STDP, DA_STDP, TO_VT = 0, 1, 2, 3
@@ -70,7 +74,6 @@ class Layout:
     ring: int
     hist_cap: int
     dopa_cap: int
-    notes: list[str] = field(default_factory=list)
 
 
 def steps_of(ms: np.ndarray | float, resolution: float, what: str) -> np.ndarray:
@@ -79,8 +82,9 @@ def steps_of(ms: np.ndarray | float, resolution: float, what: str) -> np.ndarray
     bad = (steps < 1) | (np.abs(steps * resolution - np.asarray(ms)) > 1e-9 * resolution)
     if np.any(bad):
         value = np.asarray(ms, dtype=float).reshape(-1)[np.argmax(np.reshape(bad, -1))]
-        raise UserError(f"{what}: delay {value} ms is not a positive multiple of the "
-                        f"resolution {resolution} ms")
+        raise UserError(
+            f"{what}: delay {value} ms is not a positive multiple of the resolution {resolution} ms"
+        )
     return steps
 
 
@@ -106,8 +110,12 @@ def _alpha_propagators(tau_syn: float, tau_m: float, c_m: float, h: float) -> tu
 def _exp_propagator(tau_syn: float, tau_m: float, c_m: float, h: float) -> float:
     """NEST's P21 of the exponential-current propagator (P32 of the general case)."""
     beta = tau_syn * tau_m / (tau_m - tau_syn) if tau_m != tau_syn else math.inf
-    p = beta / c_m * math.exp(-h * (1 / tau_syn)) * math.expm1(h * ((tau_m - tau_syn)
-                                                                     / (tau_syn * tau_m)))
+    p = (
+        beta
+        / c_m
+        * math.exp(-h * (1 / tau_syn))
+        * math.expm1(h * ((tau_m - tau_syn) / (tau_syn * tau_m)))
+    )
     if not (math.isfinite(p) and p > 0 and p >= 2.2250738585072014e-308):
         p = h * (1 / c_m) * math.exp(-h * (1 / tau_m))
     return p
@@ -188,16 +196,20 @@ def build_layout(plan: NetworkPlan) -> Layout:
         if pop.v_init is not None:
             vm = np.asarray(pop.v_init, dtype=float).reshape(-1)
             if vm.size != pop.size or pop.model == "parrot_neuron":
-                raise UserError(f"population '{pop.name}': v_init needs {pop.size} values and a "
-                                "neuron with a membrane potential")
+                raise UserError(
+                    f"population '{pop.name}': v_init needs {pop.size} values and a "
+                    "neuron with a membrane potential"
+                )
         v0.extend(vm - el if pop.model in ("iaf_psc_alpha", "iaf_psc_exp") else vm)
         tmi.extend([1.0 / params["tau_minus"]] * pop.size)
     n = offset
 
     def pop_of(name: str, what: str) -> slice:
         if name not in pop_slice:
-            raise UserError(f"{what}: unknown population '{name}'",
-                            hint=f"populations: {', '.join(pop_slice) or 'none'}")
+            raise UserError(
+                f"{what}: unknown population '{name}'",
+                hint=f"populations: {', '.join(pop_slice) or 'none'}",
+            )
         return pop_slice[name]
 
     vt_index = {vt.name: i for i, vt in enumerate(plan.volume_transmitters)}
@@ -219,20 +231,29 @@ def build_layout(plan: NetworkPlan) -> Layout:
         elif k == DA_STDP:
             row[: len(DA_COLUMNS)] = [sp[c] for c in DA_COLUMNS]
             if proj.volume_transmitter not in vt_index:
-                raise UserError(f"{what}: stdp_dopamine_synapse needs a volume_transmitter",
-                                hint=f"defined: {', '.join(vt_index) or 'none'}")
+                raise UserError(
+                    f"{what}: stdp_dopamine_synapse needs a volume_transmitter",
+                    hint=f"defined: {', '.join(vt_index) or 'none'}",
+                )
         pre_i = np.asarray(proj.pre, dtype=np.int64)
         post_i = np.asarray(proj.post, dtype=np.int64)
         m = pre_i.size
         if post_i.size != m or np.size(proj.weight) != m or np.size(proj.delay) != m:
             raise UserError(f"{what}: pre, post, weight and delay must have the same length")
-        if m and (pre_i.min() < 0 or pre_i.max() >= s_pre.stop - s_pre.start
-                  or post_i.min() < 0 or post_i.max() >= s_post.stop - s_post.start):
+        if m and (
+            pre_i.min() < 0
+            or pre_i.max() >= s_pre.stop - s_pre.start
+            or post_i.min() < 0
+            or post_i.max() >= s_post.stop - s_post.start
+        ):
             raise UserError(f"{what}: neuron index out of range")
         if proj.receptor_type not in (0, 1) or (
-                proj.receptor_type == 1 and pop_model[proj.target] != "parrot_neuron"):
-            raise UserError(f"{what}: receptor_type {proj.receptor_type} is not available",
-                            hint="0, or 1 on a parrot_neuron (received but not repeated)")
+            proj.receptor_type == 1 and pop_model[proj.target] != "parrot_neuron"
+        ):
+            raise UserError(
+                f"{what}: receptor_type {proj.receptor_type} is not available",
+                hint="0, or 1 on a parrot_neuron (received but not repeated)",
+            )
         spar_rows.append(row)
         src.append(pre_i + s_pre.start)
         post.append(post_i + s_post.start)
@@ -293,11 +314,21 @@ def build_layout(plan: NetworkPlan) -> Layout:
         dc_target[cur.name] = np.asarray(cur.post, dtype=np.int64) + s_post.start
         dc_delay[cur.name] = int(steps_of(cur.delay, h, what).item())
 
-    cat = (lambda parts, dt: np.concatenate(parts).astype(dt) if parts else np.zeros(0, dt))
-    src_a, post_a, w_a, d_a = (cat(src, np.int64), cat(post, np.int64), cat(w, float),
-                               cat(d, np.int64))
-    kind_a, set_a, rport_a, owner_a = (cat(kind, np.int64), cat(cset, np.int64),
-                                       cat(rport, np.int64), cat(owner, np.int64))
+    def cat(parts: list[np.ndarray], dtype: type) -> np.ndarray:
+        return np.concatenate(parts).astype(dtype) if parts else np.zeros(0, dtype)
+
+    src_a, post_a, w_a, d_a = (
+        cat(src, np.int64),
+        cat(post, np.int64),
+        cat(w, float),
+        cat(d, np.int64),
+    )
+    kind_a, set_a, rport_a, owner_a = (
+        cat(kind, np.int64),
+        cat(cset, np.int64),
+        cat(rport, np.int64),
+        cat(owner, np.int64),
+    )
     order = np.argsort(src_a, kind="stable")
     position = np.empty_like(order)
     position[order] = np.arange(order.size)
@@ -327,21 +358,39 @@ def build_layout(plan: NetworkPlan) -> Layout:
     max_delay = int(max(all_delays)) if all_delays else 1
     max_di = max(vt_di) if vt_di else 1
     return Layout(
-        resolution_ms=h, tics_per_step=tics, n_neurons=n, n_channels=channels,
-        pop_slice=pop_slice, pop_model=pop_model,
-        e_l=np.asarray(e_l, dtype=float), model=np.asarray(models, dtype=np.int64),
+        resolution_ms=h,
+        tics_per_step=tics,
+        n_neurons=n,
+        n_channels=channels,
+        pop_slice=pop_slice,
+        pop_model=pop_model,
+        e_l=np.asarray(e_l, dtype=float),
+        model=np.asarray(models, dtype=np.int64),
         prow=np.asarray(prow, dtype=np.int64),
-        par=np.asarray(rows, dtype=float).reshape(-1, N_PAR), v0=np.asarray(v0, dtype=float),
-        tau_minus_inv=np.asarray(tmi, dtype=float), has_hist=has_hist,
-        src_ptr=src_ptr, c_post=c_post, c_w=c_w, c_d=c_d, c_kind=c_kind, c_set=c_set,
-        c_rport=c_rport, c_vt=c_owner,
-        spar=np.asarray(spar_rows, dtype=float).reshape(-1, 10) if spar_rows
-        else np.zeros((1, 10)),
-        rev_ptr=rev_ptr, rev_conn=rev_order.astype(np.int64),
-        vt_ptr=vt_ptr, vt_conn=vt_order.astype(np.int64),
+        par=np.asarray(rows, dtype=float).reshape(-1, N_PAR),
+        v0=np.asarray(v0, dtype=float),
+        tau_minus_inv=np.asarray(tmi, dtype=float),
+        has_hist=has_hist,
+        src_ptr=src_ptr,
+        c_post=c_post,
+        c_w=c_w,
+        c_d=c_d,
+        c_kind=c_kind,
+        c_set=c_set,
+        c_rport=c_rport,
+        c_vt=c_owner,
+        spar=np.asarray(spar_rows, dtype=float).reshape(-1, 10) if spar_rows else np.zeros((1, 10)),
+        rev_ptr=rev_ptr,
+        rev_conn=rev_order.astype(np.int64),
+        vt_ptr=vt_ptr,
+        vt_conn=vt_order.astype(np.int64),
         vt_di=np.asarray(vt_di, dtype=np.int64),
-        proj_conn=proj_conn, input_channel0=input_channel0, input_nch=input_nch,
-        dc_target=dc_target, dc_delay=dc_delay, min_delay=min_delay,
+        proj_conn=proj_conn,
+        input_channel0=input_channel0,
+        input_nch=input_nch,
+        dc_target=dc_target,
+        dc_delay=dc_delay,
+        min_delay=min_delay,
         ring=max_delay + min_delay + 1,
         hist_cap=max_delay + (max_di + 1) * min_delay + 4,
         dopa_cap=max_di * min_delay + 2,

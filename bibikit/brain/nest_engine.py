@@ -27,8 +27,9 @@ def import_nest() -> Any:
     try:
         import nest
     except ImportError as error:
-        raise MissingDependency(f"the nest engine needs NEST ({error})",
-                                hint='pip install "bibikit[nest]"') from None
+        raise MissingDependency(
+            f"the nest engine needs NEST ({error})", hint='pip install "bibikit[nest]"'
+        ) from None
     return nest
 
 
@@ -48,15 +49,26 @@ class NestEngine(Engine):
         self._layout = build_layout(plan)
         nest = self._nest = import_nest()
         nest.ResetKernel()
-        nest.set_verbosity("M_ERROR")
+        if hasattr(nest, "VerbosityLevel"):
+            nest.verbosity = nest.VerbosityLevel.ERROR
+        else:
+            nest.set_verbosity("M_ERROR")
         self._closed = False
         self._threads, self._rng_seed = int(threads), int(rng_seed)
-        nest.SetKernelStatus({"resolution": plan.resolution_ms, "local_num_threads": threads,
-                              "rng_seed": rng_seed, "print_time": False})
+        nest.SetKernelStatus(
+            {
+                "resolution": plan.resolution_ms,
+                "local_num_threads": threads,
+                "rng_seed": rng_seed,
+                "print_time": False,
+            }
+        )
         self._h = plan.resolution_ms
         self._step = 0
-        self._pops = {p.name: nest.Create(p.model, p.size, params=dict(p.params) or None)
-                      for p in plan.populations}
+        self._pops = {
+            p.name: nest.Create(p.model, p.size, params=dict(p.params) or None)
+            for p in plan.populations
+        }
         for p in plan.populations:
             if p.v_init is not None:
                 self._pops[p.name].set(V_m=np.asarray(p.v_init, dtype=float).tolist())
@@ -66,11 +78,13 @@ class NestEngine(Engine):
             nest.Connect(pop, rec, syn_spec={"delay": probe_delay})
         vts = {}
         for vt in plan.volume_transmitters:
-            node = nest.Create("volume_transmitter",
-                               params={"deliver_interval": int(vt.deliver_interval)})
+            node = nest.Create(
+                "volume_transmitter", params={"deliver_interval": int(vt.deliver_interval)}
+            )
             nest.Connect(self._pops[vt.source], node, syn_spec={"delay": float(vt.delay)})
             vts[vt.name] = node
-        self._conns: dict[str, tuple[Any, np.ndarray]] = {}
+        self._conns: dict[str, tuple[Any, np.ndarray]] = {}  # filled on first use (slow)
+        self._conn_keys: dict[str, tuple[Any, Any, str, np.ndarray, np.ndarray]] = {}
         for proj in plan.projections:
             model = f"bibikit_{proj.name}"
             params = dict(proj.synapse_params)
@@ -78,44 +92,80 @@ class NestEngine(Engine):
                 params["volume_transmitter"] = vts[proj.volume_transmitter]
             nest.CopyModel(proj.synapse, model, params)
             pre, post = self._pops[proj.source], self._pops[proj.target]
-            self._connect(np.asarray(pre.tolist())[proj.pre], np.asarray(post.tolist())[proj.post],
-                          model, proj.weight, proj.delay, proj.receptor_type)
-            self._conns[proj.name] = self._order(pre, post, model, proj.pre, proj.post)
+            self._connect(
+                np.asarray(pre.tolist())[proj.pre],
+                np.asarray(post.tolist())[proj.post],
+                model,
+                proj.weight,
+                proj.delay,
+                proj.receptor_type,
+            )
+            self._conn_keys[proj.name] = (pre, post, model, proj.pre, proj.post)
         self._generators = {}
         for inp in plan.spike_inputs:
             gens = nest.Create("spike_generator", inp.n_channels)
             post = np.asarray(self._pops[inp.target].tolist())[inp.post]
-            self._connect(np.asarray(gens.tolist())[inp.channel], post, "static_synapse",
-                          inp.weight, inp.delay, inp.receptor_type)
+            self._connect(
+                np.asarray(gens.tolist())[inp.channel],
+                post,
+                "static_synapse",
+                inp.weight,
+                inp.delay,
+                inp.receptor_type,
+            )
             self._generators[inp.name] = gens
         self._dc = {}
         for cur in plan.current_inputs:
             gens = nest.Create("dc_generator", len(cur.post))
             post = np.asarray(self._pops[cur.target].tolist())[cur.post]
-            self._connect(np.asarray(gens.tolist()), post, "static_synapse",
-                          np.ones(len(cur.post)), np.full(len(cur.post), float(cur.delay)), 0)
+            self._connect(
+                np.asarray(gens.tolist()),
+                post,
+                "static_synapse",
+                np.ones(len(cur.post)),
+                np.full(len(cur.post), float(cur.delay)),
+                0,
+            )
             self._dc[cur.name] = gens
         min_delay = round(nest.GetKernelStatus("min_delay") / self._h)
         if plan.projections or plan.spike_inputs or plan.current_inputs:
             if min_delay != self._layout.min_delay:
-                raise RuntimeError(f"NEST min_delay {min_delay} steps differs from the plan's "
-                                   f"{self._layout.min_delay}")
-        self._last = {p: SpikeBatch(np.zeros(0, np.int64), np.zeros(0, np.int64))
-                      for p in self._pops}
+                raise RuntimeError(
+                    f"NEST min_delay {min_delay} steps differs from the plan's "
+                    f"{self._layout.min_delay}"
+                )
+        self._last = {
+            p: SpikeBatch(np.zeros(0, np.int64), np.zeros(0, np.int64)) for p in self._pops
+        }
 
-    def _connect(self, pre: np.ndarray, post: np.ndarray, model: str, weight: np.ndarray,
-                 delay: np.ndarray, receptor: int) -> None:
+    def _connect(
+        self,
+        pre: np.ndarray,
+        post: np.ndarray,
+        model: str,
+        weight: np.ndarray,
+        delay: np.ndarray,
+        receptor: int,
+    ) -> None:
         if len(pre) == 0:
             return
-        spec = {"synapse_model": model, "weight": np.asarray(weight, dtype=float),
-                "delay": np.asarray(delay, dtype=float)}
+        spec = {
+            "synapse_model": model,
+            "weight": np.asarray(weight, dtype=float),
+            "delay": np.asarray(delay, dtype=float),
+        }
         if receptor:
             spec["receptor_type"] = np.full(len(pre), int(receptor), dtype=np.int64)
-        self._nest.Connect(np.asarray(pre, dtype=np.int64), np.asarray(post, dtype=np.int64),
-                           "one_to_one", syn_spec=spec)
+        self._nest.Connect(
+            np.asarray(pre, dtype=np.int64),
+            np.asarray(post, dtype=np.int64),
+            "one_to_one",
+            syn_spec=spec,
+        )
 
-    def _order(self, pre_nodes: Any, post_nodes: Any, model: str, pre: np.ndarray,
-               post: np.ndarray) -> tuple[Any, np.ndarray]:
+    def _order(
+        self, pre_nodes: Any, post_nodes: Any, model: str, pre: np.ndarray, post: np.ndarray
+    ) -> tuple[Any, np.ndarray]:
         """The projection's connections and, for each plan synapse, its index among them."""
         nest = self._nest
         conns = nest.GetConnections(source=pre_nodes, target=post_nodes, synapse_model=model)
@@ -144,29 +194,36 @@ class NestEngine(Engine):
 
     def set_spike_trains(self, name: str, trains: Sequence[np.ndarray]) -> None:
         if name not in self._generators:
-            raise UserError(f"unknown spike input '{name}'",
-                            hint=f"inputs: {', '.join(self._generators) or 'none'}")
+            raise UserError(
+                f"unknown spike input '{name}'",
+                hint=f"inputs: {', '.join(self._generators) or 'none'}",
+            )
         gens = self._generators[name]
         if len(trains) != len(gens):
-            raise ValueError(f"spike input '{name}' has {len(gens)} channels, "
-                             f"got {len(trains)} trains")
-        times = [{"spike_times": (np.asarray(t, dtype=np.int64) * self._h).tolist()}
-                 for t in trains]
+            raise ValueError(
+                f"spike input '{name}' has {len(gens)} channels, got {len(trains)} trains"
+            )
+        times = [
+            {"spike_times": (np.asarray(t, dtype=np.int64) * self._h).tolist()} for t in trains
+        ]
         for c, t in enumerate(trains):
             t = np.asarray(t)
             if t.size and (t.min() <= self._step):
-                raise ValueError(f"spike input '{name}' channel {c}: times must be after step "
-                                 f"{self._step}")
+                raise ValueError(
+                    f"spike input '{name}' channel {c}: times must be after step {self._step}"
+                )
         gens.set(times)
 
     def set_currents(self, name: str, amplitudes: np.ndarray) -> None:
         if name not in self._dc:
-            raise UserError(f"unknown current input '{name}'",
-                            hint=f"inputs: {', '.join(self._dc) or 'none'}")
+            raise UserError(
+                f"unknown current input '{name}'", hint=f"inputs: {', '.join(self._dc) or 'none'}"
+            )
         amps = np.asarray(amplitudes, dtype=float).reshape(-1)
         if amps.size != len(self._dc[name]):
-            raise ValueError(f"current input '{name}' has {len(self._dc[name])} targets, "
-                             f"got {amps.size}")
+            raise ValueError(
+                f"current input '{name}' has {len(self._dc[name])} targets, got {amps.size}"
+            )
         self._dc[name].set(amplitude=amps.tolist())
 
     def advance(self, steps: int) -> None:
@@ -174,7 +231,8 @@ class NestEngine(Engine):
         if steps <= 0 or steps % m:
             raise UserError(
                 f"cannot advance {steps} steps: periods must be a positive multiple of the "
-                f"smallest delay ({m} steps of {self._h} ms)")
+                f"smallest delay ({m} steps of {self._h} ms)"
+            )
         self._nest.Simulate(steps * self._h)
         self._step += steps
         events = self._recorders.get("events")
@@ -193,10 +251,8 @@ class NestEngine(Engine):
 
     def voltages(self, population: str) -> np.ndarray:
         pop = self._population(population)
-        if pop.get("model") in ("parrot_neuron",) or (
-                len(pop) and pop[0].get("model") == "parrot_neuron"):
-            raise UserError(f"population '{population}' (parrot_neuron) has no membrane "
-                            "potential")
+        if self._layout.pop_model[population] == "parrot_neuron":
+            raise UserError(f"population '{population}' (parrot_neuron) has no membrane potential")
         return np.atleast_1d(np.asarray(pop.get("V_m"), dtype=float))
 
     def weights(self, projection: str) -> np.ndarray:
@@ -209,16 +265,22 @@ class NestEngine(Engine):
         conns, index = self._projection(projection)
         values = np.asarray(weights, dtype=float).reshape(-1)
         if values.size != index.size:
-            raise ValueError(f"projection '{projection}' has {index.size} synapses, "
-                             f"got {values.size} weights")
+            raise ValueError(
+                f"projection '{projection}' has {index.size} synapses, got {values.size} weights"
+            )
         ordered = np.empty_like(values)
         ordered[index] = values
         conns.set(weight=ordered.tolist())
 
     def settings(self) -> dict[str, Any]:
-        return {"engine": self.name, "nest_version": self._nest.__version__,
-                "threads": self._threads, "rng_seed": self._rng_seed,
-                "resolution_ms": self._h, "min_delay_ms": self._layout.min_delay * self._h}
+        return {
+            "engine": self.name,
+            "nest_version": self._nest.__version__,
+            "threads": self._threads,
+            "rng_seed": self._rng_seed,
+            "resolution_ms": self._h,
+            "min_delay_ms": self._layout.min_delay * self._h,
+        }
 
     def close(self) -> None:
         if not self._closed:
@@ -227,12 +289,17 @@ class NestEngine(Engine):
 
     def _population(self, name: str) -> Any:
         if name not in self._pops:
-            raise UserError(f"unknown population '{name}'",
-                            hint=f"populations: {', '.join(self._pops)}")
+            raise UserError(
+                f"unknown population '{name}'", hint=f"populations: {', '.join(self._pops)}"
+            )
         return self._pops[name]
 
     def _projection(self, name: str) -> tuple[Any, np.ndarray]:
+        if name not in self._conn_keys:
+            raise UserError(
+                f"unknown projection '{name}'",
+                hint=f"projections: {', '.join(self._conn_keys) or 'none'}",
+            )
         if name not in self._conns:
-            raise UserError(f"unknown projection '{name}'",
-                            hint=f"projections: {', '.join(self._conns) or 'none'}")
+            self._conns[name] = self._order(*self._conn_keys[name])
         return self._conns[name]

@@ -15,7 +15,7 @@ import numpy as np
 
 from bibikit.brain import kernel as reference_kernel
 from bibikit.brain.engine import Engine, SpikeBatch
-from bibikit.brain.layout import PSC_ALPHA, PSC_EXP, build_layout
+from bibikit.brain.layout import PSC_ALPHA, PSC_EXP, STDP, build_layout
 from bibikit.brain.plan import NetworkPlan
 from bibikit.errors import UserError
 
@@ -50,23 +50,37 @@ class NumpyEngine(Engine):
         self._buffers = [np.zeros((ring, n)) for _ in range(3)]  # ex, in, current
         self._w = lay.c_w.copy()
         self._plastic = [np.zeros(n_conn) for _ in range(4)]  # kplus, c, n, t_last (ms)
+        self._stdp = lay.c_kind == STDP
+        self._plastic[1][self._stdp] = self._w[self._stdp]  # running weight (see kernel)
         self._tlast_step = np.zeros(n_conn, np.int64)
         self._didx = np.zeros(n_conn, np.int64)
         self._fac = np.zeros(n_conn, np.int64)
         self._kminus = np.zeros(n)
         self._last_spk = np.full(n, -1.0)
-        self._hist = (np.zeros((n, hist), np.int64), np.zeros((n, hist)),
-                      np.zeros((n, hist), np.int64), np.zeros(n, np.int64),
-                      np.zeros(n, np.int64))
+        self._hist = (
+            np.zeros((n, hist), np.int64),
+            np.zeros((n, hist)),
+            np.zeros((n, hist), np.int64),
+            np.zeros(n, np.int64),
+            np.zeros(n, np.int64),
+        )
+        self._hist_flush = np.zeros(n, np.int64)  # stdp synapses done up to (step)
         self._vt_buf = np.zeros((n_vt, ring))
         cap = lay.dopa_cap
-        self._dopa = (np.zeros((n_vt, cap), np.int64), np.zeros((n_vt, cap)),
-                      np.zeros((n_vt, cap)), np.ones(n_vt, np.int64))
-        self._dc_tgt = (np.concatenate(list(lay.dc_target.values())) if lay.dc_target
-                        else np.zeros(0, np.int64))
-        self._dc_delay = (np.concatenate([np.full(t.size, lay.dc_delay[k])
-                                          for k, t in lay.dc_target.items()])
-                          if lay.dc_target else np.zeros(0, np.int64))
+        self._dopa = (
+            np.zeros((n_vt, cap), np.int64),
+            np.zeros((n_vt, cap)),
+            np.zeros((n_vt, cap)),
+            np.ones(n_vt, np.int64),
+        )
+        self._dc_tgt = (
+            np.concatenate(list(lay.dc_target.values())) if lay.dc_target else np.zeros(0, np.int64)
+        )
+        self._dc_delay = (
+            np.concatenate([np.full(t.size, lay.dc_delay[k]) for k, t in lay.dc_target.items()])
+            if lay.dc_target
+            else np.zeros(0, np.int64)
+        )
         self._dc_amp = np.zeros(self._dc_tgt.size)
         self._dc_offset: dict[str, int] = {}
         offset = 0
@@ -76,8 +90,11 @@ class NumpyEngine(Engine):
         self._pending: dict[str, Sequence[np.ndarray]] = {}
         self._pop_starts = np.array([sl.start for sl in lay.pop_slice.values()], np.int64)
         self._out = reference_kernel.empty_outputs(0)
+        self._carry = list(reference_kernel.empty_outputs(0))  # last slice, not yet delivered
+        self._carry_inputs = (np.zeros(0, np.int64), np.zeros(0, np.int64))
         self._last: dict[str, SpikeBatch] = {
-            p: SpikeBatch(np.zeros(0, np.int64), np.zeros(0, np.int64)) for p in lay.pop_slice}
+            p: SpikeBatch(np.zeros(0, np.int64), np.zeros(0, np.int64)) for p in lay.pop_slice
+        }
 
     @property
     def step(self) -> int:
@@ -89,53 +106,126 @@ class NumpyEngine(Engine):
 
     def set_spike_trains(self, name: str, trains: Sequence[np.ndarray]) -> None:
         if name not in self._layout.input_nch:
-            raise UserError(f"unknown spike input '{name}'",
-                            hint=f"inputs: {', '.join(self._layout.input_nch) or 'none'}")
+            raise UserError(
+                f"unknown spike input '{name}'",
+                hint=f"inputs: {', '.join(self._layout.input_nch) or 'none'}",
+            )
         if len(trains) != self._layout.input_nch[name]:
-            raise ValueError(f"spike input '{name}' has {self._layout.input_nch[name]} channels, "
-                             f"got {len(trains)} trains")
+            raise ValueError(
+                f"spike input '{name}' has {self._layout.input_nch[name]} channels, "
+                f"got {len(trains)} trains"
+            )
         self._pending[name] = [np.asarray(t, dtype=np.int64) for t in trains]
 
     def set_currents(self, name: str, amplitudes: np.ndarray) -> None:
         if name not in self._dc_offset:
-            raise UserError(f"unknown current input '{name}'",
-                            hint=f"inputs: {', '.join(self._dc_offset) or 'none'}")
+            raise UserError(
+                f"unknown current input '{name}'",
+                hint=f"inputs: {', '.join(self._dc_offset) or 'none'}",
+            )
         size = self._layout.dc_target[name].size
         amps = np.asarray(amplitudes, dtype=float).reshape(-1)
         if amps.size != size:
             raise ValueError(f"current input '{name}' has {size} targets, got {amps.size}")
         start = self._dc_offset[name]
-        self._dc_amp[start:start + size] = amps
+        self._dc_amp[start : start + size] = amps
 
     def advance(self, steps: int) -> None:
         lay = self._layout
         if steps <= 0 or steps % lay.min_delay:
             raise UserError(
                 f"cannot advance {steps} steps: periods must be a positive multiple of the "
-                f"smallest delay ({lay.min_delay} steps of {lay.resolution_ms} ms)")
+                f"smallest delay ({lay.min_delay} steps of {lay.resolution_ms} ms)"
+            )
         in_src, in_stamp = self._input_events(steps)
-        need = lay.n_neurons * steps
+        in_src = np.concatenate([self._carry_inputs[0], in_src])
+        in_stamp = np.concatenate([self._carry_inputs[1], in_stamp])
+        carry = [a.copy() for a in self._carry]
+        n_carry = carry[0].size
+        need = lay.n_neurons * steps + n_carry
         if self._out[0].size < need:
             self._out = reference_kernel.empty_outputs(need)
+        for out, part in zip(self._out, carry, strict=True):
+            out[:n_carry] = part
         x1, dx1, x2, dx2, y0 = self._syn
         bex, binh, bcur = self._buffers
         kplus, cel, nda, tlast = self._plastic
         hist_t, hist_k, hist_c, hist_n, hist_end = self._hist
         dopa_s, dopa_t, dopa_m, dopa_n = self._dopa
         out_node, out_stamp, out_mult = self._out
-        count = self._kernel.run(
-            self._step, steps, lay.min_delay, lay.resolution_ms, lay.tics_per_step,
-            COND_SUBSTEPS, lay.model, lay.prow, lay.par, self._vm, self._refr, x1, dx1, x2, dx2, y0,
-            bex, binh, bcur, lay.src_ptr, lay.c_post, self._w, lay.c_d, lay.c_kind, lay.c_set,
-            lay.c_rport, lay.c_vt, lay.spar, kplus, cel, nda, tlast, self._tlast_step,
-            self._didx, self._fac, lay.has_hist, self._kminus, self._last_spk,
-            lay.tau_minus_inv, hist_t, hist_k, hist_c, hist_n, hist_end, lay.rev_ptr,
-            lay.rev_conn, lay.vt_ptr, lay.vt_conn, lay.vt_di, self._vt_buf, dopa_s, dopa_t,
-            dopa_m, dopa_n, in_src, in_stamp, self._dc_tgt, self._dc_delay, self._dc_amp,
-            out_node, out_stamp, out_mult)
+        count, first_spike, first_input = self._kernel.run(
+            self._step,
+            steps,
+            lay.min_delay,
+            lay.resolution_ms,
+            lay.tics_per_step,
+            COND_SUBSTEPS,
+            lay.model,
+            lay.prow,
+            lay.par,
+            self._vm,
+            self._refr,
+            x1,
+            dx1,
+            x2,
+            dx2,
+            y0,
+            bex,
+            binh,
+            bcur,
+            lay.src_ptr,
+            lay.c_post,
+            self._w,
+            lay.c_d,
+            lay.c_kind,
+            lay.c_set,
+            lay.c_rport,
+            lay.c_vt,
+            lay.spar,
+            kplus,
+            cel,
+            nda,
+            tlast,
+            self._tlast_step,
+            self._didx,
+            self._fac,
+            lay.has_hist,
+            self._kminus,
+            self._last_spk,
+            lay.tau_minus_inv,
+            hist_t,
+            hist_k,
+            hist_c,
+            hist_n,
+            hist_end,
+            self._hist_flush,
+            lay.rev_ptr,
+            lay.rev_conn,
+            lay.vt_ptr,
+            lay.vt_conn,
+            lay.vt_di,
+            self._vt_buf,
+            dopa_s,
+            dopa_t,
+            dopa_m,
+            dopa_n,
+            in_src,
+            in_stamp,
+            self._dc_tgt,
+            self._dc_delay,
+            self._dc_amp,
+            n_carry,
+            out_node,
+            out_stamp,
+            out_mult,
+        )
         self._step += steps
         self._pending.clear()
-        self._last = self._split(out_node[:count], out_stamp[:count], out_mult[:count])
+        self._carry = [a[first_spike:count].copy() for a in self._out]
+        self._carry_inputs = (in_src[first_input:], in_stamp[first_input:])
+        self._last = self._split(
+            out_node[n_carry:count], out_stamp[n_carry:count], out_mult[n_carry:count]
+        )
 
     def spikes(self) -> Mapping[str, SpikeBatch]:
         return self._last
@@ -157,26 +247,37 @@ class NumpyEngine(Engine):
         idx = self._projection(projection)
         values = np.asarray(weights, dtype=float).reshape(-1)
         if values.size != idx.size:
-            raise ValueError(f"projection '{projection}' has {idx.size} synapses, "
-                             f"got {values.size} weights")
+            raise ValueError(
+                f"projection '{projection}' has {idx.size} synapses, got {values.size} weights"
+            )
         self._w[idx] = values
+        stdp = idx[self._stdp[idx]]
+        self._plastic[1][stdp] = self._w[stdp]
 
     def settings(self) -> dict[str, Any]:
-        return {"engine": self.name, "kernel": self._kernel_name, "threads": 1,
-                "resolution_ms": self._layout.resolution_ms,
-                "min_delay_ms": self._layout.min_delay * self._layout.resolution_ms,
-                "cond_alpha_rk4_substeps": COND_SUBSTEPS}
+        return {
+            "engine": self.name,
+            "kernel": self._kernel_name,
+            "threads": 1,
+            "resolution_ms": self._layout.resolution_ms,
+            "min_delay_ms": self._layout.min_delay * self._layout.resolution_ms,
+            "cond_alpha_rk4_substeps": COND_SUBSTEPS,
+        }
 
     def _population(self, name: str) -> slice:
         if name not in self._layout.pop_slice:
-            raise UserError(f"unknown population '{name}'",
-                            hint=f"populations: {', '.join(self._layout.pop_slice)}")
+            raise UserError(
+                f"unknown population '{name}'",
+                hint=f"populations: {', '.join(self._layout.pop_slice)}",
+            )
         return self._layout.pop_slice[name]
 
     def _projection(self, name: str) -> np.ndarray:
         if name not in self._layout.proj_conn:
-            raise UserError(f"unknown projection '{name}'",
-                            hint=f"projections: {', '.join(self._layout.proj_conn) or 'none'}")
+            raise UserError(
+                f"unknown projection '{name}'",
+                hint=f"projections: {', '.join(self._layout.proj_conn) or 'none'}",
+            )
         return self._layout.proj_conn[name]
 
     def _input_events(self, steps: int) -> tuple[np.ndarray, np.ndarray]:
@@ -197,8 +298,9 @@ class NumpyEngine(Engine):
         order = np.argsort(stamp, kind="stable")
         return src[order], stamp[order]
 
-    def _split(self, node: np.ndarray, stamp: np.ndarray, mult: np.ndarray
-               ) -> dict[str, SpikeBatch]:
+    def _split(
+        self, node: np.ndarray, stamp: np.ndarray, mult: np.ndarray
+    ) -> dict[str, SpikeBatch]:
         """Spikes per population, ordered by step then neuron, multiplicities repeated."""
         if mult.size and mult.max() > 1:
             node, stamp = np.repeat(node, mult), np.repeat(stamp, mult)
@@ -207,8 +309,10 @@ class NumpyEngine(Engine):
         order = np.argsort(pop, kind="stable")
         node, stamp = node[order] - starts[pop[order]], stamp[order]
         bounds = np.searchsorted(pop[order], np.arange(starts.size + 1)).tolist()
-        return {name: SpikeBatch(node[bounds[k]:bounds[k + 1]], stamp[bounds[k]:bounds[k + 1]])
-                for k, name in enumerate(self._layout.pop_slice)}
+        return {
+            name: SpikeBatch(node[bounds[k] : bounds[k + 1]], stamp[bounds[k] : bounds[k + 1]])
+            for k, name in enumerate(self._layout.pop_slice)
+        }
 
 
 def _select_kernel(fast: bool | None) -> tuple[Any, str]:
@@ -225,7 +329,7 @@ def _select_kernel(fast: bool | None) -> tuple[Any, str]:
         if fast:
             from bibikit.errors import MissingDependency
 
-            raise MissingDependency("the fast numpy kernel needs numba",
-                                    hint='pip install "bibikit[fast]"') from None
+            raise MissingDependency(
+                "the fast numpy kernel needs numba", hint='pip install "bibikit[fast]"'
+            ) from None
         return reference_kernel, "python"
-

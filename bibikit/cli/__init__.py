@@ -18,6 +18,7 @@ app = typer.Typer(
     help="Declarative, reproducible embodied spiking-network experiments.",
     no_args_is_help=True,
     add_completion=False,
+    rich_markup_mode=None,
     pretty_exceptions_enable=False,
 )
 
@@ -37,14 +38,19 @@ def debug_enabled() -> bool:
 
 
 def _register() -> None:
-    from bibikit.cli import run_commands, spec_commands  # noqa: F401  (registers commands)
+    from bibikit.cli import (  # noqa: F401  (importing registers the commands)
+        experiment_commands,
+        run_commands,
+        spec_commands,
+    )
 
 
 def main() -> None:
     """Console entry point: run the app, rendering user errors without a traceback."""
     _register()
     try:
-        app(standalone_mode=False)
+        # without standalone mode click returns the code of typer.Exit instead of exiting
+        code = app(standalone_mode=False)
     except UserError as error:
         if debug_enabled():
             raise
@@ -64,3 +70,4 @@ def main() -> None:
             error.show()
             sys.exit(2 if isinstance(error, click.UsageError) else error.exit_code)
         raise
+    sys.exit(code if isinstance(code, int) else 0)

@@ -13,6 +13,7 @@ import typer
 
 from bibikit.cli import app
 from bibikit.cli.run_commands import ENGINE_HELP
+from bibikit.errors import UserError
 
 if TYPE_CHECKING:
     from bibikit.runtime.sweep import SweepResult
@@ -43,11 +44,15 @@ def _sweep_text(result: SweepResult) -> str:
 def sweep(
     path: Path = typer.Argument(..., help="The spec: an .exc, a .bibi or a YAML file."),
     seeds: str = typer.Option("0-9", help="Seeds to run: 0-9, 1,3,5 or 0-3,7."),
-    jobs: int | None = typer.Option(None, min=1, help="Parallel runs [min(seeds, CPUs)]."),
-    duration: float | None = typer.Option(None, help="Simulated seconds [experiment timeout]."),
+    jobs: int | None = typer.Option(None, min=1, help="Parallel runs (default: min(seeds, CPUs))."),
+    duration: float | None = typer.Option(
+        None, help="Simulated seconds per run (default: the experiment timeout)."
+    ),
     engine: str = typer.Option("numpy", help=ENGINE_HELP),
     set_: list[str] = typer.Option([], "--set", help="Override a spec field: dotted.key=VALUE."),
-    out: Path | None = typer.Option(None, help="Folder for the recordings [<spec stem>_sweep]."),
+    out: Path | None = typer.Option(
+        None, help="Folder for the recordings (default: <spec stem>_sweep)."
+    ),
     as_json: bool = typer.Option(False, "--json", help="Print the rows and summary as JSON."),
 ) -> None:
     """Run one experiment for many seeds in parallel and tabulate their learning metrics."""
@@ -63,7 +68,9 @@ def sweep(
         overrides=set_,
     )
     print(json.dumps(result.to_dict(), sort_keys=True) if as_json else _sweep_text(result))
-    raise typer.Exit(1 if result.failed else 0)
+    if result.failed:
+        raise UserError(f"{result.failed} of {len(result.runs)} seeds failed to run",
+                        hint="each failed seed's error is in its row")
 
 
 @app.command()
@@ -72,7 +79,7 @@ def report(
         ..., help="A recording, or several / a folder of them (a sweep)."
     ),
     out: Path | None = typer.Option(
-        None, help="Report folder [<recording stem>_report, or <folder>/report]."
+        None, help="Report folder (default: <recording stem>_report, or <folder>/report)."
     ),
 ) -> None:
     """Draw figures (PNG) and an HTML page from one recording, or compare a sweep's runs."""

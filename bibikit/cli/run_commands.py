@@ -124,3 +124,19 @@ def replay(
         verdict = "match" if result["match"] else "MISMATCH"
         print(f"{verdict}\nrecorded: {result['recorded']}\nreplayed: {result['replayed']}")
     raise typer.Exit(0 if result["match"] else 1)
+
+
+@app.command()
+def weights(
+    recording: Path = typer.Argument(..., help="A recording with weights in it."),
+    out: Path = typer.Option(..., help="JSON file to write: {projection: [weights]}."),
+    at: float | None = typer.Option(None, help="Simulated time (s) to take them at (the end)."),
+) -> None:
+    """Save the recorded weights, to load into a spec with weight: {from_file: {src: FILE}}."""
+    from bibikit.record.weights import recorded_weights
+    from bibikit.simtime import s_to_ns
+
+    saved = recorded_weights(recording, None if at is None else s_to_ns(at))
+    out.write_text(json.dumps(saved, indent=1) + "\n", encoding="utf-8")
+    sizes = ", ".join(f"{name} ({len(values)})" for name, values in saved.items())
+    print(f"wrote {out}: {sizes}")

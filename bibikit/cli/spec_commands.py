@@ -27,9 +27,11 @@ def validate(
     """
     from bibikit.errors import UserError
     from bibikit.spec import validate as run_checks
+    from bibikit.spec.loader import check_spec_path
 
     if format not in ("text", "json"):
         raise UserError(f"unknown format '{format}'", hint="use text or json", exit_code=2)
+    check_spec_path(path)
     diagnostics = run_checks(path)
     errors = sum(d.severity == "error" for d in diagnostics)
     if format == "json":

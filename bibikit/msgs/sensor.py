@@ -10,8 +10,9 @@ from bibikit.msgs.std import Header
 
 @dataclass
 class Imu:
-    """Orientation (world→body quaternion), body-frame angular velocity (rad/s) and linear
-    acceleration (m/s², gravity included, as a real accelerometer reads it).
+    """Orientation (the quaternion rotating body vectors into the world frame, as in ROS),
+    body-frame angular velocity (rad/s) and linear acceleration (m/s², gravity included, as a
+    real accelerometer reads it).
 
     ``roll``, ``pitch`` and ``yaw`` (rad) are bibikit additions: the Euler angles of the
     orientation, so transfer functions need no quaternion maths.

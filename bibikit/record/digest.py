@@ -20,11 +20,9 @@ class MessageDigest:
 
     def update(self, topic: str, log_time_ns: int, payload: bytes) -> None:
         """Add one message (in the order it was recorded)."""
-        self._hash.update(topic.encode("utf-8"))
-        self._hash.update(b"\0")
-        self._hash.update(log_time_ns.to_bytes(8, "little", signed=False))
-        self._hash.update(len(payload).to_bytes(8, "little", signed=False))
-        self._hash.update(payload)
+        self._hash.update(b"".join((
+            topic.encode("utf-8"), b"\0", log_time_ns.to_bytes(8, "little", signed=False),
+            len(payload).to_bytes(8, "little", signed=False), payload)))
         self.count += 1
 
     def hexdigest(self) -> str:

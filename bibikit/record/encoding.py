@@ -18,7 +18,8 @@ from typing import Any
 import numpy as np
 
 
-def _numpy_default(value: Any) -> Any:
+def numpy_default(value: Any) -> Any:
+    """``json`` fallback: numpy arrays and scalars as the Python values they hold."""
     if isinstance(value, np.ndarray):
         return value.tolist()
     if isinstance(value, np.generic):
@@ -27,7 +28,7 @@ def _numpy_default(value: Any) -> Any:
 
 
 _ENCODER = json.JSONEncoder(
-    separators=(",", ":"), allow_nan=False, ensure_ascii=True, default=_numpy_default
+    separators=(",", ":"), allow_nan=False, ensure_ascii=True, default=numpy_default
 )
 
 

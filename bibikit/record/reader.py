@@ -153,6 +153,7 @@ class SalvageResult:
         complete: the file ended with its footer (nothing was lost).
         digest: digest of the salvaged messages.
         error: why reading stopped early, if it did.
+        schemas: topic → (schema name, JSON Schema) of every channel seen.
     """
 
     messages: list[Record] = field(default_factory=list)
@@ -161,20 +162,32 @@ class SalvageResult:
     complete: bool = False
     digest: str = ""
     error: str | None = None
+    schemas: dict[str, tuple[str, dict[str, Any]]] = field(default_factory=dict)
 
 
-def salvage(path: str | Path) -> SalvageResult:
-    """Read everything up to the last whole chunk of a crash-truncated recording."""
-    from mcap.records import Footer
+def salvage(path: str | Path, out: str | Path | None = None) -> SalvageResult:
+    """Read everything up to the last whole chunk of a crash-truncated recording.
+
+    Args:
+        path: the (possibly truncated) recording.
+        out: if given, write the salvaged messages, manifest and attachments there as a
+            finished recording whose final ``end`` event has status ``salvaged``.
+    """
+    from mcap.records import Footer, Schema
 
     result = SalvageResult()
     topics: dict[int, str] = {}
+    schema_records: dict[int, tuple[str, dict[str, Any]]] = {}
     digest = MessageDigest()
     with _open(path) as stream:
         try:
             for record in StreamReader(stream, validate_crcs=True).records:
-                if isinstance(record, Channel):
+                if isinstance(record, Schema):
+                    schema_records[record.id] = (record.name, json.loads(record.data))
+                elif isinstance(record, Channel):
                     topics[record.id] = record.topic
+                    result.schemas[record.topic] = schema_records.get(record.schema_id,
+                                                                      ("", {}))
                 elif isinstance(record, Message):
                     topic = topics[record.channel_id]
                     digest.update(topic, record.log_time, record.data)
@@ -188,4 +201,20 @@ def salvage(path: str | Path) -> SalvageResult:
         except (McapError, ValueError, EOFError, KeyError, OSError, struct.error) as error:
             result.error = f"{type(error).__name__}: {error}".rstrip(": ")
     result.digest = digest.hexdigest()
+    if out is not None:
+        _rewrite(result, out)
     return result
+
+
+def _rewrite(result: SalvageResult, out: str | Path) -> None:
+    from bibikit.record.writer import EVENTS_TOPIC, Recorder
+
+    recorder = Recorder(out, manifest=result.manifest or {},
+                        attachments=list(result.attachments.items()))
+    for topic, (name, schema) in result.schemas.items():
+        recorder.register(topic, name, schema)
+    for topic, log_time, payload in result.messages:
+        if topic == EVENTS_TOPIC and payload.get("kind") == "end":
+            continue
+        recorder.write(topic, log_time, payload)
+    recorder.close("salvaged")

@@ -18,7 +18,7 @@ from typing import Any, Self
 from mcap.writer import CompressionType, Writer
 
 from bibikit.record.digest import MessageDigest
-from bibikit.record.encoding import encode
+from bibikit.record.encoding import numpy_default, encode
 from bibikit.record.schemas import EVENT
 
 MANIFEST_NAME = "bibikit.manifest"
@@ -59,7 +59,8 @@ class Recorder:
         self._digest = MessageDigest()
         self._last_time = 0
         self._result: str | None = None
-        self._writer.add_metadata(MANIFEST_NAME, {"json": json.dumps(manifest, sort_keys=True)})
+        self._writer.add_metadata(MANIFEST_NAME, {"json": json.dumps(
+            manifest, sort_keys=True, default=numpy_default)})
         for name, data in attachments:
             self._writer.add_attachment(
                 create_time=0, log_time=0, name=name, media_type=_media_type(name), data=data
@@ -123,6 +124,15 @@ class Recorder:
         )
         self._digest.update(topic, log_time_ns, data)
         self._last_time = log_time_ns
+
+    def attach(self, name: str, data: bytes, log_time_ns: int = 0) -> None:
+        """Attach a file made during the run (e.g. a transfer function's CSV recording)."""
+        if self._result is not None:
+            raise RuntimeError(f"recording {self.path} is closed")
+        self._writer.add_attachment(
+            create_time=0, log_time=log_time_ns, name=name, media_type=_media_type(name),
+            data=data,
+        )
 
     def event(self, log_time_ns: int, kind: str, data: dict[str, Any] | None = None) -> None:
         """Record an experiment event (fall, reset, TF disabled, ...) on ``/experiment/events``."""

@@ -12,7 +12,7 @@ from pathlib import Path
 from typing import Any
 
 from bibikit.errors import UserError
-from bibikit.record import read_manifest
+from bibikit.record import read_manifest, read_messages
 from bibikit.report import html
 from bibikit.report.metrics import EARLY_S, LATE_S, Metrics, metrics_of
 from bibikit.report.series import RunSeries, series_from_records
@@ -57,9 +57,12 @@ def _engine_name(manifest: dict[str, Any]) -> str:
     return str(engine.get("engine", "")) if isinstance(engine, dict) else str(engine)
 
 
-def _load(path: Path) -> tuple[dict[str, Any], RunSeries]:
-    from bibikit.record import read_messages
+def _seed_key(manifest: dict[str, Any]) -> int:
+    seed = manifest.get("seed")
+    return seed if isinstance(seed, int) else -1
 
+
+def _load(path: Path) -> tuple[dict[str, Any], RunSeries]:
     manifest = read_manifest(path)
     series = series_from_records(read_messages(path), name=str(manifest.get("experiment", "")))
     return manifest, series
@@ -81,12 +84,13 @@ def build_report(
     manifest, series = _load(recording)
     metrics = metrics_of(series, early_s=early_s, late_s=late_s)
     out.mkdir(parents=True, exist_ok=True)
-    drawn: list[tuple[Path, str]] = [
-        (figures.orientation(series, out / "orientation.png"),
-         "Orientation (roll, pitch, yaw) over the run; dashed lines mark falls"),
-        (figures.spike_rasters(series, out / "spikes.png"),
-         "Spike rasters at the start and at the end of the run"),
-    ]
+    drawn: list[tuple[Path, str]] = []
+    if series.imu_times_s.size:
+        drawn.append((figures.orientation(series, out / "orientation.png"),
+                      "Orientation (roll, pitch, yaw) over the run; dashed lines mark falls"))
+    if series.spikes:
+        drawn.append((figures.spike_rasters(series, out / "spikes.png"),
+                      "Spike rasters at the start and at the end of the run"))
     if series.weights:
         drawn.append((figures.weights(series, out / "weights.png"),
                       "Weight of every recorded synapse over the run"))
@@ -119,7 +123,7 @@ def build_sweep_report(
     from bibikit.report import figures
 
     loaded = [(path, *_load(path)) for path in recordings]
-    loaded.sort(key=lambda item: (int(item[1].get("seed", 0)), item[0].name))
+    loaded.sort(key=lambda item: (_seed_key(item[1]), item[0].name))
     out.mkdir(parents=True, exist_ok=True)
     metrics = {str(path): metrics_of(series, early_s=early_s, late_s=late_s)
                for path, _, series in loaded}

@@ -1,8 +1,10 @@
-"""The figures of a report, drawn with matplotlib's Agg backend into PNG files.
+"""The figures of a report, drawn by matplotlib into PNG files.
 
 One function per figure, each taking the run's time series and the file to write, so a report
-is a list of calls. matplotlib is imported here only, and this module only by the report
-builder, so ``import bibikit`` and ``bibikit validate`` never pay for it.
+is a list of calls. Figures are built as ``matplotlib.figure.Figure`` objects, which render
+with the Agg backend without pyplot: no global backend switch, no window, nothing left open.
+matplotlib is imported here only, and this module only by the report builder, so ``import
+bibikit`` and ``bibikit validate`` never pay for it.
 """
 
 from __future__ import annotations
@@ -11,24 +13,20 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
-import matplotlib
+import numpy as np
+from matplotlib.figure import Figure
+from matplotlib.ticker import MaxNLocator
 
-matplotlib.use("Agg")
-
-import matplotlib.pyplot as plt  # noqa: E402  (after choosing the backend)
-import numpy as np  # noqa: E402
-
-from bibikit.report.series import RunSeries  # noqa: E402
+from bibikit.report.series import RunSeries
 
 DPI = 100
 RASTER_WINDOW_S = 2.0
 FALL_BIN_S = 10.0
 
 
-def _save(figure: Any, path: Path) -> Path:
+def _save(figure: Figure, path: Path) -> Path:
     figure.tight_layout()
     figure.savefig(path, dpi=DPI)
-    plt.close(figure)
     return path
 
 
@@ -40,7 +38,8 @@ def _mark_falls(ax: Any, fall_times_s: np.ndarray) -> None:
 
 def orientation(series: RunSeries, path: Path) -> Path:
     """Roll, pitch and yaw over the run with every fall marked (the seed paper's Fig. 6)."""
-    figure, ax = plt.subplots(figsize=(10, 4))
+    figure = Figure(figsize=(10, 4))
+    ax = figure.subplots()
     t = series.imu_times_s
     for values, label in ((series.roll, "roll"), (series.pitch, "pitch"), (series.yaw, "yaw")):
         ax.plot(t, values, linewidth=0.8, label=label)
@@ -75,7 +74,8 @@ def _raster(ax: Any, series: RunSeries, start_s: float, stop_s: float) -> None:
 def spike_rasters(series: RunSeries, path: Path, window_s: float = RASTER_WINDOW_S) -> Path:
     """Spike rasters of every recorded population over the first and the last ``window_s``
     seconds: before and after training (the seed paper's Figs. 7 and 8)."""
-    figure, (first, last) = plt.subplots(2, 1, figsize=(10, 7))
+    figure = Figure(figsize=(10, 7))
+    first, last = figure.subplots(2, 1)
     end = series.duration_s
     _raster(first, series, 0.0, min(window_s, end))
     first.set_title(f"Spikes, first {window_s:g} s")
@@ -87,7 +87,8 @@ def spike_rasters(series: RunSeries, path: Path, window_s: float = RASTER_WINDOW
 def weights(series: RunSeries, path: Path) -> Path:
     """The weight of every synapse of each recorded projection over the run."""
     count = len(series.weights)
-    figure, axes = plt.subplots(count, 1, figsize=(10, 3.2 * count), squeeze=False)
+    figure = Figure(figsize=(10, 3.2 * count))
+    axes = figure.subplots(count, 1, squeeze=False)
     for ax, (name, trace) in zip(axes[:, 0], series.weights.items(), strict=True):
         ax.plot(trace.times_s, trace.weights, linewidth=0.7)
         _mark_falls(ax, series.fall_times_s)
@@ -102,17 +103,20 @@ def _cumulative(ax: Any, fall_times_s: np.ndarray, duration_s: float, **style: A
     times = np.concatenate(([0.0], np.sort(fall_times_s), [duration_s]))
     counts = np.concatenate(([0], np.arange(1, fall_times_s.size + 1), [fall_times_s.size]))
     ax.step(times, counts, where="post", **style)
+    ax.yaxis.set_major_locator(MaxNLocator(integer=True))
 
 
 def falls(series: RunSeries, path: Path, bin_s: float = FALL_BIN_S) -> Path:
     """Cumulative falls, and falls per ``bin_s`` seconds: the learning curve."""
-    figure, (total, binned) = plt.subplots(2, 1, figsize=(10, 5.5), sharex=True)
+    figure = Figure(figsize=(10, 5.5))
+    total, binned = figure.subplots(2, 1, sharex=True)
     _cumulative(total, series.fall_times_s, series.duration_s)
     total.set_ylabel("cumulative falls")
     total.set_title("Falls over time")
     edges = np.arange(0.0, series.duration_s + bin_s, bin_s)
     counts, _ = np.histogram(series.fall_times_s, bins=edges)
     binned.bar(edges[:-1], counts, width=bin_s, align="edge", edgecolor="white")
+    binned.yaxis.set_major_locator(MaxNLocator(integer=True))
     binned.set_ylabel(f"falls per {bin_s:g} s")
     binned.set_xlabel("simulated time (s)")
     binned.set_xlim(0, max(series.duration_s, 1e-9))
@@ -121,7 +125,8 @@ def falls(series: RunSeries, path: Path, bin_s: float = FALL_BIN_S) -> Path:
 
 def sweep_falls(runs: Sequence[tuple[str, RunSeries]], path: Path) -> Path:
     """Cumulative falls over time of every run of a sweep on one plot (label → series)."""
-    figure, ax = plt.subplots(figsize=(10, 4.5))
+    figure = Figure(figsize=(10, 4.5))
+    ax = figure.subplots()
     for label, series in runs:
         _cumulative(ax, series.fall_times_s, series.duration_s, label=label, linewidth=1.0)
     ax.set_xlabel("simulated time (s)")

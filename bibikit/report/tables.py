@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import math
 
-from bibikit.report.metrics import Metrics
+from bibikit.report.metrics import MAX_PITCH_RMS_RAD, MIN_EARLY_FALLS, Metrics
 
 COLUMNS = (
     "falls early",
@@ -37,9 +37,11 @@ def metric_cells(metrics: Metrics) -> tuple[str, ...]:
 
 def criterion_text(early_s: float, late_s: float) -> str:
     """The learning criterion in words, for summary lines and page headers."""
+    degrees = math.degrees(MAX_PITCH_RMS_RAD)
     return (
-        f">=2 falls in the first {early_s:g} s, 0 falls in the last {late_s:g} s, "
-        f"pitch RMS < 3 deg (0.0524 rad) in the last {late_s:g} s"
+        f">={MIN_EARLY_FALLS} falls in the first {early_s:g} s, 0 falls in the last "
+        f"{late_s:g} s, pitch RMS < {degrees:.0f} deg ({MAX_PITCH_RMS_RAD} rad) in the last "
+        f"{late_s:g} s"
     )
 
 

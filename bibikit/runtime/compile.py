@@ -7,6 +7,7 @@ the draws of another and both engines receive the same explicit network.
 
 from __future__ import annotations
 
+import json
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
@@ -69,7 +70,7 @@ def compile_spec(
             hint="describe the brain declaratively in the bibikit brain extension (docs/spec.md)",
         )
     brain = bibi.brain or m.Brain()
-    network = _network(brain, run_seed)
+    network = _network(brain, run_seed, spec)
     sizes = {population.name: population.size for population in brain.populations}
     return RunPlan(
         name=experiment.name,
@@ -107,14 +108,16 @@ def _where(spec: Spec, node: object) -> str:
 
 
 # --------------------------------------------------------------------------- brain
-def _network(brain: m.Brain, seed: int) -> NetworkPlan:
+def _network(brain: m.Brain, seed: int, spec: Spec) -> NetworkPlan:
     sizes = {population.name: population.size for population in brain.populations}
     return NetworkPlan(
         resolution_ms=brain.resolution,
         populations=tuple(
             PopulationPlan(p.name, p.model, p.size, dict(p.params)) for p in brain.populations
         ),
-        projections=tuple(_projection(p, sizes, brain.resolution, seed) for p in brain.projections),
+        projections=tuple(
+            _projection(p, sizes, brain.resolution, seed, spec) for p in brain.projections
+        ),
         volume_transmitters=tuple(
             VolumeTransmitterPlan(vt.name, vt.source) for vt in brain.volume_transmitters
         ),
@@ -122,7 +125,7 @@ def _network(brain: m.Brain, seed: int) -> NetworkPlan:
 
 
 def _projection(
-    projection: m.Projection, sizes: dict[str, int], resolution_ms: float, seed: int
+    projection: m.Projection, sizes: dict[str, int], resolution_ms: float, seed: int, spec: Spec
 ) -> ProjectionPlan:
     pre_ids = np.asarray(projection.source.select(sizes[projection.source.population]), np.int64)
     post_ids = np.asarray(projection.target.select(sizes[projection.target.population]), np.int64)
@@ -133,7 +136,11 @@ def _projection(
     rng = stream(seed, f"brain.connectivity.{projection.name}")
     pre, post = connect(projection.connector.rule, len(pre_ids), len(post_ids), rng, **connector)
     count = len(pre)
-    weight = draw(_value(projection.weight), count, stream(seed, f"brain.weight.{projection.name}"))
+    if isinstance(projection.weight, m.FromFile):
+        weight = _saved_weights(spec, projection, count)
+    else:
+        rng = stream(seed, f"brain.weight.{projection.name}")
+        weight = draw(_value(projection.weight), count, rng)
     delay = draw(_value(projection.delay), count, stream(seed, f"brain.delay.{projection.name}"))
     # NEST rounds delays to the grid and needs at least one step.
     delay = np.maximum(np.round(delay / resolution_ms), 1.0) * resolution_ms
@@ -150,6 +157,21 @@ def _projection(
         volume_transmitter=projection.synapse.volume_transmitter,
         receptor_type=projection.receptor_type,
     )
+
+
+def _saved_weights(spec: Spec, projection: m.Projection, count: int) -> np.ndarray:
+    """Weights saved by ``bibikit weights``, checked against the number of synapses."""
+    assert isinstance(projection.weight, m.FromFile)
+    ref = projection.weight.from_file
+    saved = json.loads((spec.root / ref.src).read_text(encoding="utf-8"))
+    weight = np.asarray(saved[ref.key or projection.name], dtype=np.float64)
+    if len(weight) != count:
+        raise CompileError(
+            f"{_where(spec, projection)}: {ref.src} holds {len(weight)} weights for projection "
+            f"'{projection.name}', which has {count} synapses",
+            hint="save the weights from a run of the same network (bibikit weights)",
+        )
+    return weight
 
 
 def _value(value: Any) -> Any:

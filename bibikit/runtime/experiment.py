@@ -28,7 +28,7 @@ from bibikit.record import Recorder, base_manifest
 from bibikit.runtime.plan import RunPlan
 from bibikit.runtime.topics import TopicRecorder
 from bibikit.simtime import NS_PER_S, steps_per
-from bibikit.tf import TFHost
+from bibikit.tf import MONITOR_SCHEMAS, TFHost
 
 
 class RunError(UserError):
@@ -81,18 +81,19 @@ class Experiment:
                 line_offset=tf.line_offset,
             )
         for tf in plan.declarative_tfs:
-            self.tfs.add_declarative(tf.kind, tf.config)
+            self.tfs.add_declarative(tf.kind, tf.config, where=tf.where)
         network = self.tfs.extend_plan(plan.network)
-        self._engine = get_engine(engine)(network, threads=threads)
+        options = {"rng_seed": plan.seed} if engine == "nest" else {}
+        self._engine = get_engine(engine)(network, threads=threads, **options)
         self.tfs.bind(self._engine)
         if plan.world is not None:
-            from bibikit.world.world import World
+            from bibikit.world import World
 
             self._world = World(plan.world, seed=plan.seed, gui=gui)
         manifest = base_manifest(
             experiment=plan.name,
             seed=plan.seed,
-            engine=self._engine.settings(),
+            engine={"name": self._engine.name, **self._engine.settings()},
             spec_digest=plan.spec_digest,
             entry=plan.entry,
             overrides=list(plan.overrides),
@@ -146,6 +147,9 @@ class Experiment:
                 self.tfs.reset()
                 self._sensors = self._world.sensor_messages()
         events += self.tfs.events()
+        for topic, payload in self.tfs.monitor_messages():
+            self.recorder.register(topic, *MONITOR_SCHEMAS[topic])
+            self.recorder.write(topic, self.now_ns, payload)
         for kind, data in events:
             self.counts[kind] += 1
             self.recorder.event(self.now_ns, kind, data)
@@ -198,6 +202,8 @@ class Experiment:
             return self.recorder.digest
         self._closed = True
         self.status = status
+        for name, text in self.tfs.csv_files().items():
+            self.recorder.attach(f"csv/{name}", text.encode("utf-8"), self.now_ns)
         digest = self.recorder.close(f"{status}: {reason}" if reason else status)
         if self._world is not None:
             self._world.close()

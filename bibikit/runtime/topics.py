@@ -64,8 +64,8 @@ class TopicRecorder:
                 if isinstance(message, Twist):
                     write(CMD_VEL_TOPIC, now_ns, to_dict(message))
                     break
-            frame = world.body.frame(world.body.base_link)
-            write(POSE_TOPIC, now_ns, s.pose_in_frame(now_ns, frame.position, frame.orientation))
+            position, orientation = world.base_pose()
+            write(POSE_TOPIC, now_ns, s.pose_in_frame(now_ns, position, orientation))
         spikes = engine.spikes()
         for name in self._populations:
             batch = spikes[name]

@@ -54,7 +54,7 @@ def read_capped(path: Path) -> bytes:
 
 
 def resolve_ref(root: Path, base_dir: Path, ref: str) -> Resolved:
-    """Resolve ``ref`` (as written in the file in ``base_dir``) inside ``root``.
+    """Resolve ``ref`` relative to ``base_dir``, which must stay inside ``root``.
 
     Raises:
         EscapesRoot: for an absolute path or one that leads (also through a symlink) outside.

@@ -65,6 +65,12 @@ class Spec:
             h.update(f.data)
         return "sha256:" + h.hexdigest()
 
+    def resolve(self, ref: str) -> Path:
+        """The absolute path of a file reference of the spec (TF ``src``, robot ``model``):
+        relative to the spec folder, as the NRP resolved them relative to the experiment
+        folder (also when the BIBI sits in a subfolder)."""
+        return resolve_ref(self.root, self.root, ref).path
+
     def path_of(self, node: BaseModel) -> PathKey | None:
         """The model path of a node of :attr:`model` (compared by identity)."""
         if not self._paths:
@@ -141,7 +147,8 @@ def parse_file(path: Path, shown: str) -> tuple[Parsed, bytes | None]:
     return parse_xml(data, shown), data
 
 
-def _check_suffix(path: Path) -> None:
+def check_spec_path(path: Path) -> None:
+    """Raise a usage error (exit code 2) unless ``path`` is an existing spec file."""
     if path.suffix.lower() not in XML_SUFFIXES + YAML_SUFFIXES:
         raise UserError(
             f"'{path}' is not a spec file",
@@ -159,7 +166,7 @@ def collect(path: Path, overrides: Sequence[str] = ()) -> tuple[SpecModel | None
     every problem found so far.
     """
     path = Path(path)
-    _check_suffix(path)
+    check_spec_path(path)
     root = path.resolve().parent
     ctx = _Context(root=root, entry=display_name(path))
     parsed, raw = parse_file(path, ctx.entry)
@@ -299,8 +306,11 @@ def _has(node: Any, part: str | int) -> bool:
 
 def validate(path: Path, overrides: Sequence[str] = ()) -> list[Diagnostic]:
     """Every problem of the spec at ``path`` (errors and warnings), sorted; never raises for
-    a user's mistake except a usage error (not a spec file: exit code 2)."""
-    model, ctx = collect(path, overrides)
+    a user's mistake (a path that is no spec file is one error diagnostic)."""
+    try:
+        model, ctx = collect(path, overrides)
+    except UserError as error:
+        return [make(Location(str(path)), "", error.message, error.hint)]
     if model is not None:
         from bibikit.spec.checks import check_all
 

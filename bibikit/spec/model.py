@@ -411,9 +411,22 @@ class NormalClipped(Node):
     normal_clipped: ClippedGauss
 
 
+class WeightsRef(Node):
+    """Weights saved by ``bibikit weights`` (a JSON file of ``{projection: [w, ...]}``)."""
+
+    src: str = Field(description="JSON file inside the spec folder.")
+    key: str | None = Field(None, description="Entry of the file [the projection's name].")
+
+
+class FromFile(Node):
+    """``{from_file: {src, key}}``: one value per synapse, in connection order."""
+
+    from_file: WeightsRef
+
+
 def _value_kind(value: Any) -> str:
     if isinstance(value, dict):
-        for key in ("uniform", "normal", "normal_clipped"):
+        for key in ("uniform", "normal", "normal_clipped", "from_file"):
             if key in value:
                 return key
         return "uniform"
@@ -427,6 +440,14 @@ Value = Annotated[
     | Annotated[Uniform, Tag("uniform")]
     | Annotated[Normal, Tag("normal")]
     | Annotated[NormalClipped, Tag("normal_clipped")],
+    Discriminator(_value_kind),
+]
+WeightValue = Annotated[
+    Annotated[float, Tag("number")]
+    | Annotated[Uniform, Tag("uniform")]
+    | Annotated[Normal, Tag("normal")]
+    | Annotated[NormalClipped, Tag("normal_clipped")]
+    | Annotated[FromFile, Tag("from_file")],
     Discriminator(_value_kind),
 ]
 
@@ -509,7 +530,9 @@ class Projection(Node):
     target: NeuronRefField
     connector: Connector = Field(default_factory=lambda: AllToAll(rule="all_to_all"))
     synapse: Synapse = Field(default_factory=Synapse)
-    weight: Value = Field(1.0, description="Initial weight (pA or nS), number or distribution.")
+    weight: WeightValue = Field(
+        1.0, description="Initial weight (pA or nS): a number, a distribution or saved weights."
+    )
     delay: Value = Field(1.0, description="Delay (ms), number or distribution [1.0].")
     receptor_type: int = Field(0, ge=0, description="NEST receptor port [0].")
 

@@ -15,6 +15,8 @@ from bibikit.spec.introspect import field_at, field_names
 from bibikit.spec.model import SpecModel
 from bibikit.spec.sourcemap import PathKey, SourceMap, dotted
 
+XML_FILES = (".exc", ".bibi", ".xml")
+
 
 def data_path(loc: tuple[Any, ...], data: Any) -> PathKey:
     """The part of ``loc`` that names keys and indices present in ``data`` (plus a last,
@@ -55,8 +57,10 @@ def from_validation_error(
         name = str(path[-1]) if path and isinstance(path[-1], str) else ""
         hint = None
         ctx = item.get("ctx") or {}
+        at = where.locate(path[:-1] if kind == "missing" else path, default)
         if kind == "extra_forbidden":
-            message = f"unknown field '{name}'"
+            noun = "attribute" if at.file.endswith(XML_FILES) else "field"
+            message = f"unknown {noun} '{name}'"
             owner = field_at(SpecModel, path, data)
             if owner is not None:
                 hint = did_you_mean(name, [n for n in field_names(owner[0]) if n != name])
@@ -87,9 +91,5 @@ def from_validation_error(
         if key in seen:
             continue
         seen.add(key)
-        if kind == "missing":
-            at = where.locate(path[:-1], default)
-        else:
-            at = where.locate(path, default)
         out.append(make(at, dotted(path), message, hint))
     return out

@@ -266,8 +266,10 @@ def _read_exd(r: _Reader, root: etree._Element) -> dict[str, Any]:
             r.attrs(el, path, {})
             out[key] = r.text(el) if name != "name" else (el.text or "").strip()
         elif name == "description":
+            r.attrs(el, path, {})
             out[key] = (el.text or "").strip()
         elif name == "tags":
+            r.attrs(el, path, {})
             out[key] = (el.text or "").split()
         elif name == "timeout":
             got = r.attrs(el, path, {"time": "timeout_time"})
@@ -276,6 +278,7 @@ def _read_exd(r: _Reader, root: etree._Element) -> dict[str, Any]:
                 out["timeout_time"] = got["timeout_time"]
                 r.where.add(base + ("timeout_time",), r.attr_loc(el, "time"))
         elif name == "rngSeed":
+            r.attrs(el, path, {})
             out[key] = r.text(el)
         elif name == "configuration":
             items = out.setdefault(key, [])
@@ -297,6 +300,7 @@ def _read_exd(r: _Reader, root: etree._Element) -> dict[str, Any]:
         elif name == "bibiConf":
             out[key] = r.attrs(el, path, {"src": "src", "processes": "processes"})
         elif name in ("experimentControl", "experimentEvaluation"):
+            r.attrs(el, path, {})
             items = []
             for child in el:
                 if _localname(child) != "stateMachine":
@@ -315,6 +319,7 @@ def _read_exd(r: _Reader, root: etree._Element) -> dict[str, Any]:
                 items.append(r.attrs(child, item_path, {"id": "id", "src": "src"}))
             out[key] = items
         elif name == "cameraPose":
+            r.attrs(el, path, {})
             got: dict[str, Any] = {}
             for child in el:
                 cname = _localname(child)
@@ -326,6 +331,7 @@ def _read_exd(r: _Reader, root: etree._Element) -> dict[str, Any]:
                     r.unknown_element(child, path, ["cameraPosition", "cameraLookAt"])
             out[key] = got
         elif name == "gzbridgesettings":
+            r.attrs(el, path, {})
             got = {}
             valid = list(m.GzBridgeSettings.model_fields)
             for child in el:
@@ -334,6 +340,7 @@ def _read_exd(r: _Reader, root: etree._Element) -> dict[str, Any]:
                     r.unknown_element(child, path, valid)
                     continue
                 r.where.add(path + (cname,), r.loc(child))
+                r.attrs(child, path + (cname,), {})
                 got[cname] = r.text(child)
             out[key] = got
     return out
@@ -447,6 +454,7 @@ def _read_brain_model(r: _Reader, el: etree._Element, path: PathKey) -> dict[str
             continue
         if cname == "file":
             r.where.add(path + ("file",), r.loc(child))
+            r.attrs(child, path + ("file",), {})
             out["file"] = r.text(child)
             continue
         sel_path = path + ("populations", len(selectors))
@@ -472,6 +480,7 @@ def _read_brain_model(r: _Reader, el: etree._Element, path: PathKey) -> dict[str
                     r.unknown_element(element, sel_path, ["element"])
                     continue
                 r.where.add(sel_path + ("elements", len(elements)), r.loc(element))
+                r.attrs(element, sel_path + ("elements", len(elements)), {})
                 elements.append(r.text(element))
             item["elements"] = elements
         selectors.append(item)

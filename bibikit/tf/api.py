@@ -76,6 +76,7 @@ class NrpApi:
     leaky_integrator_exp = "leaky_integrator_exp"
     population_rate = "population_rate"
     spike_recorder = "spike_recorder"
+    voltmeter = "voltmeter"  # bibikit extension: V_m of the selected neurons
     Topic = Topic
     map_neurons = staticmethod(map_neurons)
     chain_neurons = staticmethod(chain_neurons)

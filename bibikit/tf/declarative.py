@@ -211,6 +211,7 @@ class TwistDecoder:
     def create(self, context: DeviceContext, populations: Mapping[str, int],
                views: Views) -> None:
         """Resolve the populations read."""
+        self._masks: dict[str, np.ndarray] = {}
         self.main = self._readout(context, parse_neurons(self.population, populations, views))
         self.mult = None if self.multiplier is None else self._readout(
             context, parse_neurons(self.multiplier[0], populations, views))
@@ -222,6 +223,9 @@ class TwistDecoder:
             raise UserError(f"twist_decoder '{self.name}': '{selection.population}' is not a "
                             "population of the network")
         rest, threshold = (0.0, 1.0) if self.readout == "spikes" else rest_and_threshold(plan)
+        mask = np.zeros(plan.size, dtype=bool)
+        mask[selection.indices] = True
+        self._masks[selection.population] = mask
         return selection, rest, threshold
 
     def activity(self, engine: Any, spikes: Mapping[str, SpikeBatch],
@@ -234,8 +238,8 @@ class TwistDecoder:
             total += float(np.sum(np.maximum(0.0, v - rest) / (threshold - rest)))
         if self.readout != "voltage":
             batch = spikes.get(selection.population)
-            if batch is not None:
-                total += float(np.count_nonzero(np.isin(batch.neuron, selection.indices)))
+            if batch is not None and batch.neuron.size:
+                total += float(np.count_nonzero(self._masks[selection.population][batch.neuron]))
         return total
 
     def command(self, engine: Any, spikes: Mapping[str, SpikeBatch],

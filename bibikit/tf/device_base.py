@@ -160,10 +160,6 @@ class Device:
     def add_to_plan(self, additions: PlanAdditions) -> None:
         """Add what the device needs to the network plan (before the engine is built)."""
 
-    def bind(self, engine: Any) -> None:
-        """Keep the engine the device talks to."""
-        self.engine = engine
-
     def reset_state(self) -> None:
         """Forget per-run state kept between periods (sinks clear their readings)."""
 

@@ -15,7 +15,8 @@ import dataclasses
 import hashlib
 import re
 import textwrap
-from collections.abc import Mapping, Sequence
+from collections.abc import Iterator, Mapping, Sequence
+from contextlib import contextmanager
 from typing import Any
 
 from bibikit.brain.plan import NetworkPlan
@@ -55,6 +56,17 @@ def _def_line(lines: Sequence[str], first: int, name: str) -> int:
         if pattern.match(lines[number - 1]):
             return number
     return first
+
+
+@contextmanager
+def _located(where: str) -> Iterator[None]:
+    """Prefix a UserError raised inside with the spec location ``where`` (if any)."""
+    try:
+        yield
+    except UserError as error:
+        if not where:
+            raise
+        raise UserError(f"{where}: {error.message}", hint=error.hint) from None
 
 
 MODES = ("SynchronousNestSimulation", "SynchronousDirectNestSimulation")
@@ -113,6 +125,7 @@ class TFHost:
         self._drivers: list[GaussianEncoder | DopamineRule] = []
         self._decoders: list[TwistDecoder] = []
         self._signal_values: dict[str, float] = {}
+        self._where: dict[str, str] = {}
         self._extended = False
         self.engine: Any = None
 
@@ -200,11 +213,22 @@ class TFHost:
                 tf.adapters[key] = adapter
                 self._resettable.append(adapter)
 
-    def add_declarative(self, kind: str, config: Mapping[str, Any]) -> None:
+    def add_declarative(self, kind: str, config: Mapping[str, Any], *, where: str = "") -> None:
         """Add a declarative TF: ``signal``, ``gaussian_encoder``, ``dopamine_rule`` or
-        ``twist_decoder`` (fields as in the spec; see docs/transfer_functions.md)."""
+        ``twist_decoder`` (fields as in the spec; see docs/transfer_functions.md).
+
+        Args:
+            kind: which one.
+            config: its fields (the spec model's ``model_dump(mode="json")``).
+            where: where the spec defines it (``file:line:col``), prefixed to its errors.
+        """
         if self._extended:
             raise RuntimeError("add transfer functions before extend_plan()")
+        with _located(where):
+            self._add_declarative(kind, config)
+            self._where[str(config.get("name", ""))] = where
+
+    def _add_declarative(self, kind: str, config: Mapping[str, Any]) -> None:
         try:
             if kind == "signal":
                 self._signals.append(Signal(config))
@@ -240,13 +264,16 @@ class TFHost:
                 self._monitors[id(tf)] = self._make_device(
                     tf, "monitor", tf.monitor, context, additions)
         names = [s.name for s in self._signals]
-        check_signal_refs(names, [(d.name, d.signal) for d in self._drivers] + [
-            (d.name, str(d.sign_signal)) for d in self._decoders if d.sign_signal is not None])
         for driver in self._drivers:
-            driver.create(context, self.populations, self.views, additions)
+            with _located(self._where.get(driver.name, "")):
+                check_signal_refs(names, [(driver.name, driver.signal)])
+                driver.create(context, self.populations, self.views, additions)
             self._device_sources.append(driver.source)
         for decoder in self._decoders:
-            decoder.create(context, self.populations, self.views)
+            with _located(self._where.get(decoder.name, "")):
+                if decoder.sign_signal is not None:
+                    check_signal_refs(names, [(decoder.name, str(decoder.sign_signal))])
+                decoder.create(context, self.populations, self.views)
         self._extended = True
         taken = {p.name for p in base_plan.populations}
         for population in additions.populations:
@@ -296,8 +323,6 @@ class TFHost:
         if not self._extended:
             raise RuntimeError("call extend_plan() before bind()")
         self.engine = engine
-        for device in (*self._device_sources, *self._device_sinks):
-            device.bind(engine)
 
     # ------------------------------------------------------------------ every period
     def publish_sensors(self, messages: Mapping[str, Any]) -> None:
@@ -311,7 +336,11 @@ class TFHost:
         engine = self._engine()
         for subscriber in self._subscribers:
             subscriber.refresh()
-        self._signal_values = {s.name: s.evaluate(self.bus) for s in self._signals}
+        values = {}
+        for signal in self._signals:
+            with _located(self._where.get(signal.name, "")):
+                values[signal.name] = signal.evaluate(self.bus)
+        self._signal_values = values
         for driver in self._drivers:
             driver.set_rates(self._signal_values)
         self._run_phase((ROBOT_TO_NEURON,), t_s)

@@ -72,8 +72,7 @@ def build_globals(
 ) -> dict[str, Any]:
     """The globals one TF file is executed in."""
     python_random, seeded_numpy = _seeded(seed, tf_name)
-    framework = SimpleNamespace(tf_framework=nrp, tf_lib=SimpleNamespace())
-    hbp_nrp_cle = SimpleNamespace(tf_framework=nrp, tf_lib=framework.tf_lib)
+    hbp_nrp_cle = SimpleNamespace(tf_framework=nrp)
     redirected: dict[str, Any] = {
         "random": python_random, "numpy": seeded_numpy, "hbp_nrp_cle": hbp_nrp_cle,
         "hbp_nrp_cle.tf_framework": nrp,
@@ -84,12 +83,12 @@ def build_globals(
         if level == 0:
             if name == "numpy.random":
                 return seeded_numpy.random if fromlist else seeded_numpy
-            if name in redirected:
-                return redirected[name]
+            top = name.split(".")[0]
+            if name in redirected:  # `import a.b` binds `a`; `from a.b import c` needs a.b
+                return redirected[name] if fromlist else redirected[top]
             module = _messages_module(name)
             if module is not None:
-                return module if fromlist or "." not in name else _messages_module(
-                    name.split(".")[0])
+                return module if fromlist else _messages_module(top)
         return builtins.__import__(name, globals_, locals_, fromlist, level)
 
     tf_builtins = dict(vars(builtins))

@@ -27,9 +27,15 @@ def poisson_trains(
         n_steps: steps in the period.
         resolution_ms: step width (ms).
     """
-    rates = np.clip(np.asarray(rates_hz, dtype=np.float64), 0.0, None)
-    counts = rng.poisson(rates * (n_steps * resolution_ms / 1000.0))
-    steps = rng.integers(1, n_steps + 1, size=int(counts.sum()), dtype=np.int64) + start_step
-    channel = np.repeat(np.arange(len(rates)), counts)
-    order = np.lexsort((steps, channel))
-    return np.split(steps[order], np.cumsum(counts)[:-1])
+    expected = np.maximum(np.asarray(rates_hz, dtype=np.float64), 0.0)
+    counts = rng.poisson(expected * (n_steps * resolution_ms / 1000.0))
+    steps = rng.integers(1, n_steps + 1, size=int(counts.sum()), dtype=np.int64)
+    if len(counts) == 1:
+        steps.sort()
+        return [steps + start_step]
+    # sort by (channel, step) in one pass: channel c's steps occupy keys c·(n + 1) + step
+    keys = np.repeat(np.arange(len(counts), dtype=np.int64) * (n_steps + 1), counts) + steps
+    keys.sort()
+    steps = keys % (n_steps + 1) + start_step
+    bounds = [0, *np.cumsum(counts).tolist()]
+    return [steps[a:b] for a, b in zip(bounds[:-1], bounds[1:], strict=True)]

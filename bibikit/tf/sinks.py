@@ -164,6 +164,11 @@ class SpikeRecorder(Sink):
     allowed = frozenset({"use_ids", "label"})
 
     def add_to_plan(self, additions: PlanAdditions) -> None:
+        self.masks = []
+        for selection in self.elements:
+            mask = np.zeros(int(selection.indices.max()) + 1, dtype=bool)
+            mask[selection.indices] = True
+            self.masks.append(mask)
         self.reset_state()
 
     def reset_state(self) -> None:
@@ -172,12 +177,13 @@ class SpikeRecorder(Sink):
     def refresh(self, engine: Any, spikes: Mapping[str, SpikeBatch]) -> None:
         resolution = self.context.resolution_ms
         times = []
-        for selection in self.elements:
+        for selection, selected in zip(self.elements, self.masks, strict=True):
             batch = spikes.get(selection.population)
-            if batch is None:
+            if batch is None or not batch.neuron.size:
                 times.append(np.zeros((0, 2)))
                 continue
-            mask = np.isin(batch.neuron, selection.indices)
+            neurons = batch.neuron
+            mask = selected[np.minimum(neurons, len(selected) - 1)] & (neurons < len(selected))
             times.append(np.column_stack([batch.neuron[mask].astype(np.float64),
                                           np.round(batch.step[mask] * resolution, 9)]))
         object.__setattr__(self, "_times", times)
@@ -200,7 +206,44 @@ class SpikeRecorder(Sink):
         return np.asarray(counts) if self.group else counts[0]
 
 
+class Voltmeter(Sink):
+    """``voltmeter`` (a bibikit extension; the NRP had no such sink): ``.voltage``, the
+    membrane potential V_m (mV) of the selected neurons themselves at the end of the period —
+    a scalar for one neuron, an array for several (a list of them for a group). The NRP's
+    leaky integrators are separate neurons and cannot show a neuron's subthreshold state."""
+
+    type_name = "voltmeter"
+    allowed = frozenset({"label"})
+
+    def add_to_plan(self, additions: PlanAdditions) -> None:
+        self.reset_state()
+
+    def reset_state(self) -> None:
+        object.__setattr__(self, "_voltages", [np.zeros(len(e.indices)) for e in self.elements])
+
+    def refresh(self, engine: Any, spikes: Mapping[str, SpikeBatch]) -> None:
+        voltages = {}
+        values = []
+        for selection in self.elements:
+            if selection.population not in voltages:
+                voltages[selection.population] = engine.voltages(selection.population)
+            values.append(voltages[selection.population][selection.indices])
+        object.__setattr__(self, "_voltages", values)
+
+    @staticmethod
+    def _value(values: np.ndarray) -> Any:
+        return float(values[0]) if len(values) == 1 else values.copy()
+
+    @property
+    def voltage(self) -> Any:
+        """V_m (mV) of the selected neurons at the end of the last period."""
+        if self.group:
+            return [self._value(v) for v in self._voltages]
+        return self._value(self._voltages[0])
+
+
 SINK_TYPES: dict[str, type[Sink]] = {
     cls.type_name: cls
-    for cls in (LeakyIntegratorAlpha, LeakyIntegratorExp, PopulationRate, SpikeRecorder)
+    for cls in (LeakyIntegratorAlpha, LeakyIntegratorExp, PopulationRate, SpikeRecorder,
+                Voltmeter)
 }

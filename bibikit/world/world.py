@@ -343,6 +343,11 @@ class World:
             imu.at_rest()
         self._readings = None
 
+    def base_pose(self) -> tuple[np.ndarray, tuple[float, ...]]:
+        """The base link's frame in the world: position (m) and quaternion (x, y, z, w)."""
+        frame = self.body.frame(self.body.base_link)
+        return frame.position, frame.orientation
+
     def base_euler(self) -> tuple[float, float, float]:
         """Roll, pitch, yaw (rad) of the base link, noise-free."""
         return euler_from_quaternion(self.body.frame(self.body.base_link).orientation)

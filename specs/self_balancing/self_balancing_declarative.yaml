@@ -82,6 +82,7 @@ bibi:
         - {topic: /robot/imu_data, field: pitch, gain: 1.0}
         - {topic: /robot/imu_data, field: angular_velocity.y, gain: 0.08}
         - {topic: /robot/cmd_vel, field: linear.x, gain: 0.015}
+        - {topic: /robot/pose, field: position.x, gain: 0.01}
     - {kind: gaussian_encoder, name: encode_main, signal: error, population: sensory_main,
        width: 1.0, peak_rate: 400.0, peak_full_at: 0.35, device: {weight: 1.0, delay: 0.1}}
     - {kind: gaussian_encoder, name: encode_mult, signal: error, population: sensory_mult,

@@ -26,7 +26,8 @@ from bibikit.seeding import stream
 
 os.environ.setdefault("PYNEST_QUIET", "1")
 nest_available = pytest.mark.skipif(
-    __import__("importlib").util.find_spec("nest") is None, reason="NEST is not installed")
+    __import__("importlib").util.find_spec("nest") is None, reason="NEST is not installed"
+)
 
 
 @dataclass
@@ -43,8 +44,16 @@ class Trace:
         return np.concatenate(parts, axis=1) if parts else np.zeros((2, 0), np.int64)
 
 
-def run(engine: str, plan: NetworkPlan, periods: int, steps: int, rates: dict[str, list[float]],
-        currents: dict[str, np.ndarray] | None = None, seed: int = 7, **options) -> Trace:
+def run(
+    engine: str,
+    plan: NetworkPlan,
+    periods: int,
+    steps: int,
+    rates: dict[str, list[float]],
+    currents: dict[str, np.ndarray] | None = None,
+    seed: int = 7,
+    **options,
+) -> Trace:
     """Run ``plan`` on ``engine`` for ``periods`` x ``steps`` with Poisson trains of the given
     rates (Hz) per channel of each spike input, drawn per period from one seeded stream; the
     current inputs get ``currents[name] * (1 + period % 3)`` pA."""
@@ -56,8 +65,8 @@ def run(engine: str, plan: NetworkPlan, periods: int, steps: int, rates: dict[st
         for k in range(periods):
             for name, channel_rates in rates.items():
                 brain.set_spike_trains(
-                    name, poisson_trains(rng, channel_rates, brain.step, steps,
-                                         plan.resolution_ms))
+                    name, poisson_trains(rng, channel_rates, brain.step, steps, plan.resolution_ms)
+                )
             for name, amps in (currents or {}).items():
                 brain.set_currents(name, amps * (1 + k % 3))
             brain.advance(steps)
@@ -72,27 +81,30 @@ def run(engine: str, plan: NetworkPlan, periods: int, steps: int, rates: dict[st
     return trace
 
 
-def one_to_one_input(name: str, target: str, size: int, weight: float, delay: float = 1.0
-                     ) -> SpikeInputPlan:
+def one_to_one_input(
+    name: str, target: str, size: int, weight: float, delay: float = 1.0
+) -> SpikeInputPlan:
     """One channel per neuron of ``target``."""
     idx = np.arange(size)
-    return SpikeInputPlan(name, target, size, idx, idx, np.full(size, weight),
-                          np.full(size, delay))
+    return SpikeInputPlan(name, target, size, idx, idx, np.full(size, weight), np.full(size, delay))
 
 
-def neuron_plan(model: str, weight: float, params: dict[str, float] | None = None
-                ) -> NetworkPlan:
+def neuron_plan(model: str, weight: float, params: dict[str, float] | None = None) -> NetworkPlan:
     """Three neurons of ``model``, four input channels with mixed signs and delays, and a step
     current into two of them."""
     channel = np.array([0, 1, 2, 3, 0])
     post = np.array([0, 1, 2, 2, 1])
     w = weight * np.array([1.0, -0.5, 1.0, 1.0, 0.7])
     delay = np.array([1.0, 1.0, 1.5, 2.0, 1.0])
-    currents = () if model == "parrot_neuron" else (
-        CurrentInputPlan("dc", "n", np.array([0, 2])),)
+    currents = () if model == "parrot_neuron" else (CurrentInputPlan("dc", "n", np.array([0, 2])),)
     return NetworkPlan(
-        0.1, (PopulationPlan("n", model, 3, params or {}),), (), (),
-        (SpikeInputPlan("in", "n", 4, channel, post, w, delay),), currents)
+        0.1,
+        (PopulationPlan("n", model, 3, params or {}),),
+        (),
+        (),
+        (SpikeInputPlan("in", "n", 4, channel, post, w, delay),),
+        currents,
+    )
 
 
 def plastic_plan(n_pre: int = 10) -> NetworkPlan:
@@ -107,20 +119,50 @@ def plastic_plan(n_pre: int = 10) -> NetworkPlan:
     motor = {"I_e": 300.0}
     return NetworkPlan(
         0.1,
-        (PopulationPlan("pre", "parrot_neuron", n_pre),
-         PopulationPlan("post_stdp", "iaf_psc_alpha", 1, motor),
-         PopulationPlan("post_da", "iaf_psc_alpha", 1, {**motor, "tau_minus": 30.0}),
-         PopulationPlan("dopamine", "parrot_neuron", 1)),
-        (ProjectionPlan("stdp", "pre", "post_stdp", idx, np.zeros(n_pre, np.int64), w_stdp,
-                        delays, "stdp_synapse", {"Wmax": 80.0, "lambda": 0.05, "alpha": 1.1,
-                                                 "mu_plus": 0.0, "mu_minus": 1.0}),
-         ProjectionPlan("da", "pre", "post_da", idx, np.zeros(n_pre, np.int64), w_da, delays,
-                        "stdp_dopamine_synapse",
-                        {"A_plus": 0.5, "A_minus": 0.6, "tau_c": 200.0, "tau_n": 100.0,
-                         "b": 0.05, "Wmin": 25.0, "Wmax": 70.0}, "vt")),
+        (
+            PopulationPlan("pre", "parrot_neuron", n_pre),
+            PopulationPlan("post_stdp", "iaf_psc_alpha", 1, motor),
+            PopulationPlan("post_da", "iaf_psc_alpha", 1, {**motor, "tau_minus": 30.0}),
+            PopulationPlan("dopamine", "parrot_neuron", 1),
+        ),
+        (
+            ProjectionPlan(
+                "stdp",
+                "pre",
+                "post_stdp",
+                idx,
+                np.zeros(n_pre, np.int64),
+                w_stdp,
+                delays,
+                "stdp_synapse",
+                {"Wmax": 80.0, "lambda": 0.05, "alpha": 1.1, "mu_plus": 0.0, "mu_minus": 1.0},
+            ),
+            ProjectionPlan(
+                "da",
+                "pre",
+                "post_da",
+                idx,
+                np.zeros(n_pre, np.int64),
+                w_da,
+                delays,
+                "stdp_dopamine_synapse",
+                {
+                    "A_plus": 0.5,
+                    "A_minus": 0.6,
+                    "tau_c": 200.0,
+                    "tau_n": 100.0,
+                    "b": 0.05,
+                    "Wmin": 25.0,
+                    "Wmax": 70.0,
+                },
+                "vt",
+            ),
+        ),
         (VolumeTransmitterPlan("vt", "dopamine", delay=1.0),),
-        (one_to_one_input("pre", "pre", n_pre, 1.0), one_to_one_input("dopamine", "dopamine",
-                                                                       1, 1.0)),
+        (
+            one_to_one_input("pre", "pre", n_pre, 1.0),
+            one_to_one_input("dopamine", "dopamine", 1, 1.0),
+        ),
     )
 
 
@@ -129,10 +171,26 @@ def golden_plan() -> NetworkPlan:
     one = np.array([0])
     return NetworkPlan(
         0.1,
-        (PopulationPlan("pre", "parrot_neuron", 1), PopulationPlan("post", "parrot_neuron", 1),
-         PopulationPlan("da", "parrot_neuron", 1)),
-        (ProjectionPlan("syn", "pre", "post", one, one, np.array([10.0]), np.array([1.0]),
-                        "stdp_dopamine_synapse", {}, "vt", receptor_type=1),),
+        (
+            PopulationPlan("pre", "parrot_neuron", 1),
+            PopulationPlan("post", "parrot_neuron", 1),
+            PopulationPlan("da", "parrot_neuron", 1),
+        ),
+        (
+            ProjectionPlan(
+                "syn",
+                "pre",
+                "post",
+                one,
+                one,
+                np.array([10.0]),
+                np.array([1.0]),
+                "stdp_dopamine_synapse",
+                {},
+                "vt",
+                receptor_type=1,
+            ),
+        ),
         (VolumeTransmitterPlan("vt", "da"),),
         tuple(one_to_one_input(name, name, 1, 1.0) for name in ("pre", "post", "da")),
     )

@@ -33,7 +33,7 @@ def _imu(rng: np.random.Generator) -> dict:
 
 def _record(path, seed: int, periods: int, *, attachments=(("spec.yaml", b"seed: 1\n"),)) -> str:
     rng = np.random.default_rng(seed)
-    manifest = base_manifest(seed=seed, engine={"name": "numpy"})
+    manifest = base_manifest(seed=seed, engine={"name": "numpy", "threads": np.int64(1)})
     with Recorder(path, manifest=manifest, attachments=attachments) as recorder:
         recorder.register("/robot/imu", *IMU)
         recorder.register("/robot/pose", *POSE_IN_FRAME)
@@ -95,7 +95,7 @@ def test_manifest_and_attachments(tmp_path):
     files = (("spec.yaml", b"a: 1\n"), ("tf/encoder.py", b"def f(t):\n    pass\n"))
     _record(path, seed=2, periods=2, attachments=files)
     manifest = read_manifest(path)
-    assert manifest["seed"] == 2 and manifest["engine"] == {"name": "numpy"}
+    assert manifest["seed"] == 2 and manifest["engine"] == {"name": "numpy", "threads": 1}
     assert manifest["dependencies"]["mcap"]
     assert read_attachments(path) == dict(files)
     with open(path, "rb") as stream:
@@ -156,6 +156,14 @@ def test_salvage_of_a_truncated_file(tmp_path):
     assert len(rescued.messages) > len(whole) * 2 // 3 - 2000
     complete = salvage(path)
     assert complete.complete and complete.error is None and complete.messages == whole
+    repaired = tmp_path / "repaired.mcap"
+    salvage(cut, out=repaired)
+    assert verify(repaired).ok
+    assert read_manifest(repaired) == read_manifest(path)
+    assert read_attachments(repaired) == read_attachments(path)
+    messages = list(read_messages(repaired))
+    assert messages[:-1] == rescued.messages
+    assert messages[-1][2] == {"kind": "end", "data": {"status": "salvaged"}}
 
 
 def test_unreadable_files_give_user_errors(tmp_path):
@@ -175,3 +183,21 @@ def test_encoding_is_canonical():
         encode({"x": float("nan")})
     with pytest.raises(TypeError):
         encode({"x": object()})
+
+
+def test_message_dicts_match_dataclasses_asdict():
+    from dataclasses import asdict
+
+    from bibikit.msgs import to_dict
+    from bibikit.msgs.cle import SpikeData, SpikeEvent
+    from bibikit.msgs.geometry import Twist, Vector3
+    from bibikit.msgs.sensor import Imu, JointState
+
+    messages = (Imu(pitch=0.3, angular_velocity=Vector3(y=-1.0)), Twist(linear=Vector3(x=2.0)),
+                JointState(name=["left", "right"], position=[0.1, 0.2]),
+                SpikeEvent(neuronCount=2, spikes=[SpikeData(1, 0.2), SpikeData(0, 0.3)]))
+    for message in messages:
+        assert to_dict(message) == asdict(message)
+        assert list(to_dict(message)) == list(asdict(message))
+    with pytest.raises(TypeError):
+        to_dict({"not": "a message"})

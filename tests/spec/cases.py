@@ -355,4 +355,39 @@ CASES: dict[str, tuple[dict[str, str], str]] = {
         },
         "s.yaml",
     ),
+    "unknown_joint_and_link": (
+        {
+            "s.yaml": """
+                experiment:
+                  name: x
+                  events:
+                    pushes: [{at: 1, duration: 0.1, force: [1, 0, 0], link: chasis}]
+                bibi:
+                  bodies:
+                    - robot:
+                        model: r.urdf
+                        actuators:
+                          diff_drive: {left_joint: left, right_joint: rigth, wheel_radius: 0.04,
+                                       wheel_separation: 0.18, max_torque: 0.1}
+                """,
+            "r.urdf": """
+                <robot name="r">
+                  <link name="chassis"/><link name="l"/><link name="r"/>
+                  <joint name="left"><parent link="chassis"/><child link="l"/></joint>
+                  <joint name="right"><parent link="chassis"/><child link="r"/></joint>
+                </robot>
+                """,
+        },
+        "s.yaml",
+    ),
+    "duplicate_yaml_key": (
+        {
+            "s.yaml": """
+            bibi:
+              timestep: 20
+              timestep: 40
+            """
+        },
+        "s.yaml",
+    ),
 }

@@ -143,6 +143,16 @@ EXPECTED: dict[str, list[str]] = {
         "bibi.brain.projections[0].synapse)\n  hint: name one of "
         "bibi.brain.volume_transmitters",
     ],
+    "unknown_joint_and_link": [
+        "{d}/s.yaml:4:55: error: unknown link 'chasis' (at experiment.events.pushes[0].link)\n"
+        "  hint: did you mean 'chassis'?",
+        "{d}/s.yaml:10:42: error: unknown joint 'rigth' (not in r.urdf) "
+        "(at bibi.bodies[0].robot.actuators.diff_drive.right_joint)\n"
+        "  hint: did you mean 'right'?",
+    ],
+    "duplicate_yaml_key": [
+        "{d}/s.yaml:3:3: error: duplicate key 'timestep' (at bibi.timestep)",
+    ],
     "unknown_kind": [
         "{d}/s.yaml:3:7: error: unknown kind 'gaussian_encodr' (at "
         "bibi.transfer_functions[0])\n  hint: did you mean 'gaussian_encoder'?",
@@ -209,3 +219,11 @@ def test_cli_usage_errors_exit_2(tmp_path: Path) -> None:
     assert _cli("validate", str(tmp_path / "missing.yaml")).returncode == 2
     entry = write_case(tmp_path, "unknown_kind")
     assert _cli("validate", str(entry), "--format", "xml").returncode == 2
+
+
+def test_validate_never_raises_for_a_wrong_path(tmp_path: Path) -> None:
+    path = tmp_path / "notes.txt"
+    assert [d.render() for d in validate(path)] == [
+        f"{path}:1:1: error: '{path}' is not a spec file\n"
+        "  hint: give an .exc, a .bibi or a YAML (.yaml/.yml) spec"
+    ]

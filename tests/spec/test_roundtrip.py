@@ -89,3 +89,30 @@ def test_prefixed_and_default_namespace_read_alike(tmp_path: Path) -> None:
         2,
         "@nrp.Robot2Neuron()",
     )
+
+
+def test_convert_command(tmp_path: Path) -> None:
+    import subprocess
+    import sys
+
+    code = "import sys; from bibikit.cli import main; sys.argv = ['bibikit', *sys.argv[1:]]; main()"
+    source = CORPUS / "template_husky" / "ExDTemplateHusky.exc"
+
+    def run(*args: str) -> subprocess.CompletedProcess[str]:
+        return subprocess.run(
+            [sys.executable, "-c", code, "convert", *args],
+            capture_output=True,
+            text=True,
+            check=False,
+        )
+
+    done = run(str(source), "--to", "yaml", "--out", str(tmp_path))
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.split() == [
+        str(tmp_path / "ExDTemplateHusky.exc.yaml"),
+        str(tmp_path / "template_husky.bibi.yaml"),
+    ]
+    assert (tmp_path / "turn_around.py").read_bytes() == (
+        source.parent / "turn_around.py"
+    ).read_bytes()
+    assert run(str(source), "--to", "json").returncode == 2

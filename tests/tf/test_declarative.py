@@ -162,3 +162,30 @@ def test_declarative_reference_errors(parrots):
                                               "population": "snsors[0:2]", "peak_rate": 10.0})
     with pytest.raises(UserError, match="no population or view 'snsors'"):
         host.extend_plan(parrots)
+
+
+def test_spec_model_dumps_configure_the_host_and_errors_name_the_spec_line():
+    from bibikit.spec import model as m
+
+    base = network(PopulationPlan("sensors", "parrot_neuron", 6),
+                   PopulationPlan("motor", "iaf_psc_alpha", 1, {"I_e": 300.0}))
+    host = host_for(base)
+    specs = [
+        m.SignalTF.model_validate({"kind": "signal", "name": "e", "terms": [
+            {"topic": IMU, "field": "pitch"}]}),
+        m.GaussianEncoder.model_validate({"kind": "gaussian_encoder", "name": "enc",
+                                          "signal": "e", "population": "sensors[0:6]",
+                                          "peak_rate": 400.0}),
+        m.TwistDecoder.model_validate({"kind": "twist_decoder", "name": "w", "population": "motor",
+                                       "gain": 1.0, "limit": 1.5, "sign_signal": "e"}),
+    ]
+    for spec in specs:
+        host.add_declarative(spec.kind, spec.model_dump(mode="json"), where=f"b.yaml:{spec.name}")
+    loop = Loop(host, base)
+    loop.run(3, sensors=lambda k: {IMU: _imu(0.2)})
+    assert isinstance(host.commands()[CMD], Twist)
+    bad = host_for(base)
+    bad.add_declarative("signal", {"name": "e", "terms": [{"topic": IMU, "field": "tilt"}]},
+                        where="spec.yaml:12:5")
+    with pytest.raises(UserError, match=r"^spec.yaml:12:5: signal 'e': Imu has no field 'tilt'"):
+        Loop(bad, base).run(1, sensors=lambda k: {IMU: _imu(0.2)})

@@ -198,3 +198,29 @@ def test_devices_on_views_of_a_brain_circuit():
     v = loop.engine.voltages("circuit")
     assert v[6] == pytest.approx(E_L + 100.0 * TAU_M / C_M, abs=1e-3)
     assert np.allclose(np.delete(v, 6), E_L)
+
+
+def test_group_elements_and_poisson_start_stop(parrots):
+    host = host_for(parrots)
+    host.load_python(_tf("@nrp.MapSpikeSource('p', nrp.map_neurons(range(3), lambda i: "
+                         "nrp.brain.sensors[i]), nrp.poisson, start=100.0, stop=300.0)\n"
+                         "@nrp.Robot2Neuron()",
+                         "    p.rate = 0.0\n    p[1].rate = 2000.0\n"
+                         "    assert p[1].rate == 2000.0 and list(p.rate) == [0.0, 2000.0, 0.0]",
+                         ", p"), "g.py")
+    trains = _spike_steps(Loop(host, parrots), "sensors", 20)
+    assert len(trains[0]) == len(trains[2]) == 0
+    # input only in [100, 300) ms; the parrot repeats it 0.1 ms later
+    assert trains[1].min() >= 1000 and trains[1].max() <= 3001 and len(trains[1]) > 200
+
+
+def test_poisson_trains_lie_in_the_period_after_the_start_step():
+    from bibikit.seeding import stream
+    from bibikit.tf.poisson import poisson_trains
+
+    trains = poisson_trains(stream(1, "x"), np.array([0.0, 50.0, 5000.0, -3.0]), 400, 200, 0.1)
+    assert [len(t) for t in trains][0] == 0 and len(trains[3]) == 0
+    assert all(np.all(np.diff(t) >= 0) for t in trains)
+    assert trains[2].min() > 400 and trains[2].max() <= 600
+    again = poisson_trains(stream(1, "x"), np.array([0.0, 50.0, 5000.0, -3.0]), 400, 200, 0.1)
+    assert all(np.array_equal(a, b) for a, b in zip(trains, again, strict=True))

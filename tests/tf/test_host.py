@@ -204,3 +204,14 @@ def test_same_seed_same_input_trains_other_seed_not(parrots):
 
     assert np.array_equal(spikes(3), spikes(3))
     assert not np.array_equal(spikes(3), spikes(4))
+
+
+def test_publisher_sends_messages(parrots):
+    host = host_for(parrots)
+    host.load_python(
+        "@nrp.MapRobotPublisher('joint', Topic('/arm/joint_cmd', std_msgs.msg.Float64))\n"
+        "@nrp.Neuron2Robot()\n"
+        "def move(t, joint):\n"
+        "    joint.send_message(std_msgs.msg.Float64(round(10 * t, 3)))\n", "move.py")
+    Loop(host, parrots).run(3)
+    assert host.commands()["/arm/joint_cmd"].data == pytest.approx(0.4)

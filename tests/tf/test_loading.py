@@ -54,9 +54,9 @@ def test_parameter_rules_name_the_def_line(parrots, code, line, message):
 def test_syntax_error_points_at_the_line_with_offset(parrots):
     with pytest.raises(TransferFunctionError) as caught:
         _load(parrots, "@nrp.Robot2Neuron()\ndef f(t):\n    return (\n", line_offset=40)
-    assert caught.value.message.startswith("tfs/my_tf.py:43: syntax error") or (
-        caught.value.message.startswith("tfs/my_tf.py:4"))
-    assert caught.value.line > 40
+    assert caught.value.message == ("tfs/my_tf.py:43: syntax error in transfer function: "
+                                    "'(' was never closed")
+    assert caught.value.line == 43
 
 
 def test_errors_while_executing_the_file(parrots):
@@ -109,6 +109,9 @@ def test_messages_and_imports_work_without_ros(parrots):
         "import numpy as np\n"
         "from geometry_msgs.msg import Twist\n"
         "import std_msgs.msg\n"
+        "import hbp_nrp_cle.tf_framework as framework\n"
+        "from hbp_nrp_cle.tf_framework import Neuron2Robot\n"
+        "assert framework is nrp and Neuron2Robot == nrp.Neuron2Robot\n"
         "@nrp.Neuron2Robot(Topic('/cmd', geometry_msgs.msg.Twist))\n"
         "def f(t):\n"
         "    return Twist(linear=geometry_msgs.msg.Vector3(x=std_msgs.msg.Float64(2.0).data))\n"

@@ -1,0 +1,8 @@
+"""Make the shared brain scenarios importable under pytest's importlib import mode."""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).parent))

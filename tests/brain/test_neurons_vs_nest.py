@@ -1,0 +1,73 @@
+"""Each neuron model gives NEST's spike times for the same input trains and currents."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from brain_scenarios import nest_available, neuron_plan, run
+
+from bibikit.brain import get_engine
+
+pytestmark = [pytest.mark.nest, nest_available]
+
+RATES = {"in": [400.0, 300.0, 500.0, 250.0]}
+CURRENTS = {"dc": np.array([60.0, 25.0])}
+
+
+@pytest.mark.parametrize(
+    ("model", "weight", "params"),
+    [
+        ("iaf_psc_alpha", 300.0, {"I_e": 150.0}),
+        (
+            "iaf_psc_alpha",
+            300.0,
+            {"I_e": 150.0, "tau_syn_ex": 10.0, "tau_m": 10.0, "V_min": -72.0, "t_ref": 0.5},
+        ),
+        ("iaf_psc_exp", 300.0, {"I_e": 200.0, "tau_syn_in": 5.0}),
+        ("parrot_neuron", 1.0, {}),
+    ],
+    ids=["psc_alpha", "psc_alpha_singular_tau", "psc_exp", "parrot"],
+)
+def test_exact_models_match_nest_spike_for_spike(model, weight, params):
+    plan = neuron_plan(model, weight, params)
+    currents = {} if model == "parrot_neuron" else CURRENTS
+    ours = run("numpy", plan, 25, 200, RATES, currents)
+    ref = run("nest", plan, 25, 200, RATES, currents)
+    a, b = ours.spike_array("n"), ref.spike_array("n")
+    assert b.shape[1] > 50
+    np.testing.assert_array_equal(a, b)
+    if model != "parrot_neuron":
+        np.testing.assert_allclose(
+            np.array(ours.voltages["n"]), np.array(ref.voltages["n"]), rtol=0, atol=1e-9
+        )
+
+
+def test_cond_alpha_matches_nest_within_tolerance():
+    plan = neuron_plan("iaf_cond_alpha", 6.0, {"I_e": 150.0})
+    ours = run("numpy", plan, 25, 200, RATES, CURRENTS)
+    ref = run("nest", plan, 25, 200, RATES, CURRENTS)
+    a, b = ours.spike_array("n"), ref.spike_array("n")
+    assert b.shape[1] > 50
+    assert abs(a.shape[1] - b.shape[1]) <= 0.01 * b.shape[1]
+    close = 0
+    for neuron in range(3):
+        ta, tb = a[0, a[1] == neuron], b[0, b[1] == neuron]
+        for t in tb:
+            close += bool(ta.size) and np.min(np.abs(ta - t)) <= 2  # 0.2 ms = 2 steps
+    assert close >= 0.95 * b.shape[1]
+    np.testing.assert_allclose(np.array(ours.voltages["n"]), np.array(ref.voltages["n"]), atol=0.05)
+
+
+def test_repeated_input_times_are_spikes_of_multiplicity_as_in_nest():
+    trains = [np.array([5, 5, 7]), np.array([5]), np.array([], np.int64), np.array([9, 9])]
+    plan = neuron_plan("parrot_neuron", 1.0)
+    results = []
+    for engine in ("numpy", "nest"):
+        brain = get_engine(engine)(plan)
+        brain.set_spike_trains("in", trains)
+        brain.advance(200)
+        batch = brain.spikes()["n"]
+        results.append(np.stack([batch.step, batch.neuron]))
+        brain.close()
+    np.testing.assert_array_equal(results[0], results[1])
+    assert results[1].shape[1] == 9

@@ -1,0 +1,158 @@
+"""Engine lookup, lazy imports, and clear errors for bad plans and bad calls."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+from brain_scenarios import neuron_plan, one_to_one_input
+
+from bibikit.brain import ENGINES, get_engine
+from bibikit.brain.numpy_engine import NumpyEngine
+from bibikit.brain.plan import NetworkPlan, PopulationPlan, ProjectionPlan
+from bibikit.errors import MissingDependency, UserError
+
+
+def _python(code: str) -> str:
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    return done.stdout.strip()
+
+
+def test_engines_register_by_name():
+    assert set(ENGINES) == {"numpy", "nest"}
+    assert get_engine("numpy") is NumpyEngine
+
+
+def test_unknown_engine_lists_the_valid_ones():
+    with pytest.raises(UserError) as error:
+        get_engine("brian2")
+    assert "numpy" in error.value.hint and "nest" in error.value.hint
+
+
+def test_importing_the_package_imports_neither_nest_nor_numba():
+    out = _python(
+        "import sys, bibikit.brain; print(sorted(m for m in ('nest', 'numba') if m in sys.modules))"
+    )
+    assert out == "[]"
+
+
+def test_missing_nest_names_the_extra():
+    code = (
+        "import sys; sys.modules['nest'] = None\n"
+        "from bibikit.brain import get_engine\n"
+        "from bibikit.brain.plan import NetworkPlan\n"
+        "from bibikit.errors import MissingDependency\n"
+        "try:\n    get_engine('nest')(NetworkPlan())\n"
+        "except MissingDependency as e:\n    print(e.hint)\n"
+    )
+    assert _python(code) == 'pip install "bibikit[nest]"'
+    assert issubclass(MissingDependency, UserError)
+
+
+def test_unknown_model_and_parameter_are_user_errors():
+    with pytest.raises(UserError, match="unknown neuron model 'iaf_psc_alfa'") as error:
+        NumpyEngine(NetworkPlan(populations=(PopulationPlan("a", "iaf_psc_alfa", 1),)))
+    assert "did you mean 'iaf_psc_alpha'" in error.value.hint
+    with pytest.raises(UserError, match="'tau_mem' is not a parameter") as error:
+        NumpyEngine(
+            NetworkPlan(populations=(PopulationPlan("a", "iaf_psc_alpha", 1, {"tau_mem": 5.0}),))
+        )
+    assert "tau_m" in error.value.hint
+
+
+def test_delay_off_the_grid_is_a_user_error():
+    one = np.array([0])
+    plan = NetworkPlan(
+        0.1,
+        (PopulationPlan("a", "iaf_psc_alpha", 1),),
+        (ProjectionPlan("p", "a", "a", one, one, np.array([1.0]), np.array([0.25])),),
+    )
+    with pytest.raises(UserError, match="0.25 ms is not a positive multiple"):
+        NumpyEngine(plan)
+
+
+def test_dopamine_synapse_without_transmitter_is_a_user_error():
+    one = np.array([0])
+    plan = NetworkPlan(
+        0.1,
+        (PopulationPlan("a", "parrot_neuron", 1),),
+        (
+            ProjectionPlan(
+                "p", "a", "a", one, one, np.array([1.0]), np.array([1.0]), "stdp_dopamine_synapse"
+            ),
+        ),
+    )
+    with pytest.raises(UserError, match="needs a volume_transmitter"):
+        NumpyEngine(plan)
+
+
+def test_advance_must_be_a_multiple_of_the_min_delay():
+    plan = NetworkPlan(
+        0.1,
+        (PopulationPlan("a", "parrot_neuron", 1),),
+        spike_inputs=(one_to_one_input("in", "a", 1, 1.0, delay=1.0),),
+    )
+    brain = NumpyEngine(plan)
+    assert brain.min_delay_steps == 10
+    with pytest.raises(UserError, match="multiple of the smallest delay"):
+        brain.advance(15)
+
+
+def test_input_spikes_outside_the_next_advance_are_rejected():
+    brain = NumpyEngine(neuron_plan("parrot_neuron", 1.0))
+    brain.set_spike_trains("in", [np.array([0]), np.array([]), np.array([]), np.array([])])
+    with pytest.raises(ValueError, match=r"times must be in \(0, 200\]"):
+        brain.advance(200)
+
+
+def test_unknown_names_at_run_time_are_user_errors():
+    brain = NumpyEngine(neuron_plan("iaf_psc_alpha", 1.0))
+    for call in (
+        lambda: brain.voltages("nope"),
+        lambda: brain.weights("nope"),
+        lambda: brain.set_currents("nope", np.zeros(1)),
+        lambda: brain.set_spike_trains("nope", []),
+    ):
+        with pytest.raises(UserError, match="unknown"):
+            call()
+
+
+def test_parrots_have_no_voltage():
+    with pytest.raises(UserError, match="no membrane potential"):
+        NumpyEngine(neuron_plan("parrot_neuron", 1.0)).voltages("n")
+
+
+def test_set_weights_is_read_back_in_plan_order():
+    pre, post = np.array([2, 0, 1, 0]), np.array([0, 1, 1, 0])
+    plan = NetworkPlan(
+        0.1,
+        (PopulationPlan("a", "iaf_psc_alpha", 3),),
+        (ProjectionPlan("p", "a", "a", pre, post, np.arange(4.0), np.ones(4)),),
+    )
+    brain = NumpyEngine(plan)
+    np.testing.assert_array_equal(brain.weights("p"), np.arange(4.0))
+    brain.set_weights("p", np.array([9.0, 8.0, 7.0, 6.0]))
+    np.testing.assert_array_equal(brain.weights("p"), [9.0, 8.0, 7.0, 6.0])
+
+
+@pytest.mark.nest
+@pytest.mark.skipif(
+    __import__("importlib").util.find_spec("nest") is None, reason="NEST is not installed"
+)
+def test_nest_weights_follow_plan_order_with_multapses():
+    pre, post = np.array([2, 0, 1, 0, 0]), np.array([0, 1, 1, 0, 1])
+    plan = NetworkPlan(
+        0.1,
+        (PopulationPlan("a", "iaf_psc_alpha", 3),),
+        (ProjectionPlan("p", "a", "a", pre, post, np.arange(5.0), np.ones(5)),),
+    )
+    brain = get_engine("nest")(plan)
+    np.testing.assert_array_equal(brain.weights("p"), np.arange(5.0))
+    brain.set_weights("p", np.array([9.0, 8.0, 7.0, 6.0, 5.0]))
+    np.testing.assert_array_equal(brain.weights("p"), [9.0, 8.0, 7.0, 6.0, 5.0])
+    settings = brain.settings()
+    assert settings["threads"] == 1 and settings["resolution_ms"] == 0.1
+    brain.close()
+    brain.close()

@@ -1,0 +1,92 @@
+"""``bibikit report``: figures and an HTML page from real recordings."""
+
+from __future__ import annotations
+
+import re
+import subprocess
+import sys
+from pathlib import Path
+
+import matplotlib.image
+import numpy as np
+import pytest
+
+from bibikit.record import read_manifest
+from bibikit.report import compute_metrics
+from bibikit.report.build import build_report
+from tests.report.cli import bibikit
+
+
+def _assert_real_image(path: Path) -> None:
+    pixels = matplotlib.image.imread(path)
+    assert pixels.shape[0] >= 200 and pixels.shape[1] >= 400
+    assert float(np.std(pixels)) > 0.01, f"{path.name} is blank"
+    assert path.stat().st_size > 10_000
+
+
+def _image_sources(page: str) -> list[str]:
+    return re.findall(r'<img src="([^"]+)"', page)
+
+
+def test_report_of_one_run(balancing: Path, tmp_path: Path) -> None:
+    report = build_report(balancing, tmp_path / "report")
+    names = {path.name for path in report.figures}
+    assert names == {"orientation.png", "spikes.png", "weights.png", "falls.png"}
+    for path in report.figures:
+        _assert_real_image(path)
+    page = report.index.read_text()
+    assert sorted(_image_sources(page)) == sorted(names)
+    assert read_manifest(balancing)["experiment"] in page
+    metrics = compute_metrics(balancing)
+    assert f"<td>{metrics.falls_early}</td>" in page
+    assert f"{metrics.pitch_rms_late:.4f}" in page and f"{metrics.gyro_rms_late:.4f}" in page
+    assert f"{metrics.last_fall_s:.2f}" in page
+
+
+def test_report_without_weights_or_brain(pushed_pid: Path, tmp_path: Path) -> None:
+    report = build_report(pushed_pid, tmp_path)
+    assert {path.name for path in report.figures} == {"orientation.png", "falls.png"}
+    for path in report.figures:
+        _assert_real_image(path)
+    assert set(_image_sources(report.index.read_text())) == {p.name for p in report.figures}
+
+
+def test_report_command_on_a_file(balancing: Path, tmp_path: Path) -> None:
+    done = bibikit("report", str(balancing), "--out", str(tmp_path / "r"))
+    assert done.returncode == 0, done.stderr
+    assert Path(done.stdout.strip()) == tmp_path / "r" / "index.html"
+    assert (tmp_path / "r" / "orientation.png").exists()
+
+
+def test_report_command_on_a_sweep_folder(balancing: Path, pushed_pid: Path,
+                                          tmp_path: Path) -> None:
+    folder = tmp_path / "runs"
+    folder.mkdir()
+    for path in (balancing, pushed_pid):
+        (folder / path.name).symlink_to(path)
+    done = bibikit("report", str(folder))
+    assert done.returncode == 0, done.stderr
+    index = folder / "report" / "index.html"
+    page = index.read_text()
+    assert _image_sources(page) == ["sweep_falls.png"]
+    _assert_real_image(folder / "report" / "sweep_falls.png")
+    for path in (balancing, pushed_pid):
+        assert path.name in page
+        assert f"{compute_metrics(path).pitch_rms_late:.4f}" in page
+
+
+@pytest.mark.parametrize("target", ["missing.mcap", "empty_dir", "not_mcap.mcap"])
+def test_report_of_bad_input_is_a_clear_error(tmp_path: Path, target: str) -> None:
+    (tmp_path / "empty_dir").mkdir()
+    (tmp_path / "not_mcap.mcap").write_text("not an MCAP file\n" * 20)
+    done = bibikit("report", str(tmp_path / target))
+    assert done.returncode == 1
+    assert "Traceback" not in done.stderr and target in done.stderr
+
+
+def test_matplotlib_only_imported_by_report_code() -> None:
+    code = ("import sys, bibikit, bibikit.report, bibikit.report.build, bibikit.runtime.sweep, "
+            "bibikit.cli.experiment_commands; print('matplotlib' in sys.modules)")
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                          check=True)
+    assert done.stdout.strip() == "False"

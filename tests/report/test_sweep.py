@@ -1,0 +1,99 @@
+"""``bibikit sweep``: seeds syntax, parallel real runs, ordering, failures."""
+
+from __future__ import annotations
+
+import json
+import shutil
+from pathlib import Path
+
+import pytest
+
+from bibikit.cli.run_commands import execute
+from bibikit.record import verify
+from bibikit.report import compute_metrics
+from bibikit.runtime.sweep import SeedSyntaxError, parse_seeds, recording_path
+from tests.report.cli import bibikit
+from tests.report.conftest import PID_SPEC
+
+
+@pytest.mark.parametrize(
+    "text, seeds",
+    [("0-9", tuple(range(10))), ("1,3,5", (1, 3, 5)), ("0-3,7", (0, 1, 2, 3, 7)),
+     ("7, 2-3 ,2", (2, 3, 7)), ("4", (4,))],
+)
+def test_parse_seeds(text: str, seeds: tuple[int, ...]) -> None:
+    assert parse_seeds(text) == seeds
+
+
+@pytest.mark.parametrize("text", ["", "a", "1,,2", "3-1", "-1", "1-2-3", "1.5"])
+def test_bad_seeds_are_usage_errors(text: str) -> None:
+    with pytest.raises(SeedSyntaxError) as caught:
+        parse_seeds(text)
+    assert caught.value.exit_code == 2
+    assert "--seeds" in caught.value.message
+
+
+@pytest.fixture(scope="module")
+def two_seeds(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, dict]:
+    """Seeds 1 and 0 of the PD baseline, 1 s each, two at a time, as JSON."""
+    out = tmp_path_factory.mktemp("sweep")
+    done = bibikit("sweep", str(PID_SPEC), "--seeds", "1,0", "--duration", "1", "--jobs", "2",
+                   "--out", str(out), "--json")
+    assert done.returncode == 0, done.stderr
+    return out, json.loads(done.stdout.strip().splitlines()[-1])
+
+
+def test_sweep_rows_in_seed_order_with_recordings(two_seeds: tuple[Path, dict]) -> None:
+    out, result = two_seeds
+    assert [row["seed"] for row in result["seeds"]] == [0, 1]
+    for row in result["seeds"]:
+        path = recording_path(out, PID_SPEC, row["seed"])
+        assert Path(row["recording"]) == path and path.exists()
+        check = verify(path)
+        assert check.ok and row["digest"] == check.digest
+        assert row["status"] == "completed" and row["error"] is None
+        assert {k: row[k] for k in compute_metrics(path).to_dict()} == (
+            compute_metrics(path).to_dict())
+    assert result["seeds"][0]["digest"] != result["seeds"][1]["digest"]
+    assert result["summary"] == {"seeds": 2, "failed": 0, "learned": 0, "early_s": 20.0,
+                                 "late_s": 30.0}
+
+
+def test_sweep_run_equals_a_single_run(two_seeds: tuple[Path, dict], tmp_path: Path) -> None:
+    _, result = two_seeds
+    single = execute(PID_SPEC, out=tmp_path / "single.mcap", seed=1, duration=1.0)
+    assert single["digest"] == result["seeds"][1]["digest"]
+
+
+def test_sweep_text_table(tmp_path: Path) -> None:
+    done = bibikit("sweep", str(PID_SPEC), "--seeds", "2", "--duration", "0.5",
+                   "--out", str(tmp_path))
+    assert done.returncode == 0, done.stderr
+    lines = done.stdout.strip().splitlines()
+    assert lines[0].split()[:3] == ["seed", "falls", "early"]
+    assert lines[1].split()[0] == "2" and "sha256:" in lines[1]
+    assert lines[-1].startswith("0/1 seeds meet the learning criterion")
+
+
+def test_failing_seed_reports_error_and_exit_1(tmp_path: Path) -> None:
+    spec_dir = tmp_path / "broken"
+    shutil.copytree(PID_SPEC.parent, spec_dir)
+    tf = spec_dir / "pd_balance.py"
+    tf.write_text(tf.read_text().replace("reading = imu.value",
+                                         "reading = imu.value\n    1 / 0 if t > 0.1 else None"))
+    done = bibikit("sweep", str(spec_dir / PID_SPEC.name), "--seeds", "0-1", "--duration",
+                   "0.5", "--jobs", "2", "--out", str(tmp_path / "out"), "--json")
+    assert done.returncode == 1
+    assert "Traceback" not in done.stderr
+    result = json.loads(done.stdout.strip().splitlines()[-1])
+    assert [row["status"] for row in result["seeds"]] == ["failed", "failed"]
+    assert all("ZeroDivisionError" in row["error"] for row in result["seeds"])
+    assert result["summary"]["failed"] == 2
+
+
+def test_bad_spec_is_reported_once(tmp_path: Path) -> None:
+    done = bibikit("sweep", str(PID_SPEC), "--seeds", "0-3", "--set", "bibi.timestep=-5",
+                   "--out", str(tmp_path))
+    assert done.returncode == 1
+    assert "Traceback" not in done.stderr and "timestep" in done.stderr
+    assert not list(tmp_path.glob("*.mcap"))

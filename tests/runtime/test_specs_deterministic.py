@@ -1,0 +1,25 @@
+"""Every shipped experiment runs twice to the same recording (after Gymnasium's env checker)."""
+
+from __future__ import annotations
+
+import pytest
+
+from tests.runtime.helpers import SPECS, run_spec
+
+ENTRIES = sorted(
+    path
+    for pattern in ("*/*.exc", "*/*.yaml")
+    for path in SPECS.glob(pattern)
+)
+
+
+def test_specs_are_shipped():
+    assert {path.parent.name for path in ENTRIES} >= {"self_balancing", "pid_balancer"}
+
+
+@pytest.mark.parametrize("entry", ENTRIES, ids=lambda p: f"{p.parent.name}/{p.name}")
+def test_two_runs_give_the_same_digest(entry, tmp_path):
+    first = run_spec(entry, tmp_path / "first.mcap", duration=1.0)
+    second = run_spec(entry, tmp_path / "second.mcap", duration=1.0)
+    assert first["digest"] == second["digest"]
+    assert first["sim_time_s"] == pytest.approx(1.0)
