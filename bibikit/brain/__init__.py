@@ -1,25 +1,51 @@
 """Brain engines: the spiking network of a spec, on the built-in engine or on NEST.
 
-``get_engine(name)`` returns the engine class registered under ``name``. Importing this package
-imports neither NEST nor numba: each is imported when an engine that needs it is built.
+``get_engine(name)`` returns the engine class registered under ``name``. Everything here is
+imported lazily (module ``__getattr__``): ``import bibikit.brain.catalogue``, which the spec
+validator needs, imports neither numpy nor the engines, so ``bibikit validate`` stays fast; NEST
+and numba are imported only when an engine that needs them is built.
 """
 
 from __future__ import annotations
 
-from bibikit.brain.engine import Engine, SpikeBatch
-from bibikit.brain.nest_engine import NestEngine
-from bibikit.brain.numpy_engine import NumpyEngine
-from bibikit.errors import UserError
+from importlib import import_module
+from typing import TYPE_CHECKING, Any
 
-ENGINES: dict[str, type[Engine]] = {"numpy": NumpyEngine, "nest": NestEngine}
-"""Engine classes by the name a spec or ``--engine`` uses."""
+if TYPE_CHECKING:
+    from bibikit.brain.engine import Engine, SpikeBatch
+
+ENGINE_MODULES: dict[str, tuple[str, str]] = {
+    "numpy": ("bibikit.brain.numpy_engine", "NumpyEngine"),
+    "nest": ("bibikit.brain.nest_engine", "NestEngine"),
+}
+"""Where each engine class lives, by the name a spec or ``--engine`` uses."""
+
+_LAZY: dict[str, tuple[str, str]] = {
+    "Engine": ("bibikit.brain.engine", "Engine"),
+    "SpikeBatch": ("bibikit.brain.engine", "SpikeBatch"),
+}
 
 
 def get_engine(name: str) -> type[Engine]:
     """The engine class called ``name``; a UserError lists the valid names otherwise."""
-    if name not in ENGINES:
-        raise UserError(f"unknown brain engine '{name}'", hint=f"valid: {', '.join(ENGINES)}")
-    return ENGINES[name]
+    if name not in ENGINE_MODULES:
+        from bibikit.errors import UserError
+
+        raise UserError(
+            f"unknown brain engine '{name}'", hint=f"valid: {', '.join(ENGINE_MODULES)}"
+        )
+    module, attribute = ENGINE_MODULES[name]
+    return getattr(import_module(module), attribute)
 
 
-__all__ = ["ENGINES", "Engine", "SpikeBatch", "get_engine"]
+def __getattr__(name: str) -> Any:
+    """``ENGINES`` (engine classes by name) and the engine-side names, imported on first use."""
+    if name == "ENGINES":
+        return {engine: get_engine(engine) for engine in ENGINE_MODULES}
+    if name in _LAZY:
+        module, attribute = _LAZY[name]
+        return getattr(import_module(module), attribute)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
+__all__ = ["ENGINES", "ENGINE_MODULES", "Engine", "SpikeBatch", "get_engine"]

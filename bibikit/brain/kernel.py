@@ -11,7 +11,8 @@ the currents, then add the spikes arriving in this step, then threshold, then re
 injected current for the next step); a spike emitted during step s has the stamp s + 1 (it is
 reported at (s + 1)·h) and is read by its target in step stamp + delay - 1. Spikes are handed
 to synapses at the start of the next min-delay interval ("slice"), after the volume
-transmitters delivered the slice's dopamine at its end, exactly as NEST does; plastic
+transmitters delivered the slice's dopamine at its end, exactly as NEST does; a spike of
+multiplicity m is delivered as m single spikes (NEST unrolls multiplicities); plastic
 synapses update in NEST's event-driven way (Morrison et al. 2008; Potjans et al. 2010).
 Times in ms are computed as NEST computes them (tics · ms per tic).
 """
@@ -28,6 +29,33 @@ _jit = globals().get("_JIT_DECORATOR")
 def _compiled(function):  # type: ignore[no-untyped-def]
     """Compile ``function`` when loaded as the fast path; leave it as is otherwise."""
     return _jit(function) if _jit is not None else function
+
+
+DOUBLE_EPSILON = 2.220446049250313e-16
+"""The spacing of doubles at 1.0 (C's DBL_EPSILON)."""
+LN2 = math.log(2.0)
+
+
+@_compiled
+def nest_expm1(x):  # type: ignore[no-untyped-def]
+    """e**x - 1 exactly as NEST 3.10 computes it: its PyPI build lacks HAVE_EXPM1, so NEST's
+    ``numerics::expm1`` is the fallback, not the C library's expm1 (they differ in the last bit
+    for some x, enough to tell the engines apart after a few hundred weight updates).
+
+    The fallback sums the Taylor series x + x²/2! + x³/3! + ... term by term until a term no
+    longer changes the sum (relative to double precision), and is exp(x) - 1 for |x| > ln 2."""
+    if x == 0.0:
+        return 0.0
+    if abs(x) > LN2:
+        return math.exp(x) - 1.0
+    total = x
+    term = x * x / 2.0
+    k = 2
+    while abs(term) > abs(total) * DOUBLE_EPSILON:
+        total += term
+        k += 1
+        term *= x / k
+    return total
 
 
 @_compiled
@@ -92,7 +120,7 @@ def _da_weight(j, c0, n0, minus_dt, spar, r, c_w):  # type: ignore[no-untyped-de
     tau_c, tau_n, b = spar[r, 3], spar[r, 4], spar[r, 5]
     taus = (tau_c + tau_n) / (tau_c * tau_n)
     w = c_w[j] - c0 * (
-        n0 / taus * math.expm1(taus * minus_dt) - b * tau_c * math.expm1(minus_dt / tau_c)
+        n0 / taus * nest_expm1(taus * minus_dt) - b * tau_c * nest_expm1(minus_dt / tau_c)
     )
     if w < spar[r, 6]:
         w = spar[r, 6]
@@ -401,79 +429,80 @@ def run(
                     mult = 1
                     in_pos += 1
                 e += 1
-                for j in range(src_ptr[src], src_ptr[src + 1]):
-                    kind = c_kind[j]
-                    tgt = c_post[j]
-                    slot_j = (stamp + c_d[j] - 1) % ring
-                    if kind == 3:
-                        vt_buf[tgt, slot_j] += mult
-                        continue
-                    if kind == 1:
-                        _stdp_send(
-                            j,
-                            stamp,
-                            tps,
-                            c_post,
-                            c_d,
-                            c_w,
-                            cel,
-                            spar,
-                            c_set[j],
-                            kplus,
-                            tlast,
-                            fac,
-                            tmi,
-                            hist_t,
-                            hist_k,
-                            hist_c,
-                            hist_n,
-                            hist_end,
-                        )
-                    elif kind == 2:
-                        _da_update(
-                            j,
-                            c_vt[j],
-                            stamp,
-                            True,
-                            tps,
-                            c_post,
-                            c_d,
-                            c_w,
-                            spar,
-                            c_set[j],
-                            kplus,
-                            cel,
-                            nda,
-                            tlast,
-                            tlast_step,
-                            didx,
-                            dopa_s,
-                            dopa_t,
-                            dopa_m,
-                            dopa_n,
-                            tmi,
-                            hist_t,
-                            hist_k,
-                            hist_c,
-                            hist_n,
-                            hist_end,
-                        )
-                    w = c_w[j]
-                    tm = model[tgt]
-                    if tm == 3:
-                        if c_rport[j] == 0:
-                            bex[slot_j, tgt] += mult
-                    elif tm == 2:
-                        if w > 0.0:
-                            bex[slot_j, tgt] += w * mult
+                # NEST unrolls a spike's multiplicity into single spikes before delivery:
+                # plastic synapses see each copy as a presynaptic spike of its own
+                for _ in range(mult):
+                    for j in range(src_ptr[src], src_ptr[src + 1]):
+                        kind = c_kind[j]
+                        tgt = c_post[j]
+                        slot_j = (stamp + c_d[j] - 1) % ring
+                        if kind == 3:
+                            vt_buf[tgt, slot_j] += 1.0
+                            continue
+                        if kind == 1:
+                            _stdp_send(
+                                j,
+                                stamp,
+                                tps,
+                                c_post,
+                                c_d,
+                                c_w,
+                                cel,
+                                spar,
+                                c_set[j],
+                                kplus,
+                                tlast,
+                                fac,
+                                tmi,
+                                hist_t,
+                                hist_k,
+                                hist_c,
+                                hist_n,
+                                hist_end,
+                            )
+                        elif kind == 2:
+                            _da_update(
+                                j,
+                                c_vt[j],
+                                stamp,
+                                True,
+                                tps,
+                                c_post,
+                                c_d,
+                                c_w,
+                                spar,
+                                c_set[j],
+                                kplus,
+                                cel,
+                                nda,
+                                tlast,
+                                tlast_step,
+                                didx,
+                                dopa_s,
+                                dopa_t,
+                                dopa_m,
+                                dopa_n,
+                                tmi,
+                                hist_t,
+                                hist_k,
+                                hist_c,
+                                hist_n,
+                                hist_end,
+                            )
+                        w = c_w[j]
+                        tm = model[tgt]
+                        if tm == 3:
+                            if c_rport[j] == 0:
+                                bex[slot_j, tgt] += 1.0
+                        elif tm == 2:
+                            if w > 0.0:
+                                bex[slot_j, tgt] += w
+                            else:
+                                binh[slot_j, tgt] += -w
+                        elif w > 0.0:
+                            bex[slot_j, tgt] += w
                         else:
-                            binh[slot_j, tgt] += -w * mult
-                    else:
-                        weighted = w * mult
-                        if weighted > 0.0:
-                            bex[slot_j, tgt] += weighted
-                        else:
-                            binh[slot_j, tgt] += weighted
+                            binh[slot_j, tgt] += w
             slice_first = n_out
         slot = s % ring
         for i in range(n):

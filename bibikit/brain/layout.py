@@ -14,6 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from bibikit.brain import catalogue
+from bibikit.brain.kernel import nest_expm1
 from bibikit.brain.plan import NetworkPlan
 from bibikit.errors import UserError
 
@@ -94,7 +95,7 @@ def _alpha_propagators(tau_syn: float, tau_m: float, c_m: float, h: float) -> tu
     gamma = beta / c_m
     inv_beta = (tau_m - tau_syn) / (tau_syn * tau_m)
     exp_syn = math.exp(-h * (1 / tau_syn))
-    expm1_h = math.expm1(h * inv_beta)
+    expm1_h = nest_expm1(h * inv_beta)
     p32 = gamma * exp_syn * expm1_h
     exp_m = math.exp(-h * (1 / tau_m))
     if not (math.isfinite(p32) and p32 > 0 and p32 >= 2.2250738585072014e-308):
@@ -114,7 +115,7 @@ def _exp_propagator(tau_syn: float, tau_m: float, c_m: float, h: float) -> float
         beta
         / c_m
         * math.exp(-h * (1 / tau_syn))
-        * math.expm1(h * ((tau_m - tau_syn) / (tau_syn * tau_m)))
+        * nest_expm1(h * ((tau_m - tau_syn) / (tau_syn * tau_m)))
     )
     if not (math.isfinite(p) and p > 0 and p >= 2.2250738585072014e-308):
         p = h * (1 / c_m) * math.exp(-h * (1 / tau_m))
@@ -135,10 +136,10 @@ def neuron_row(model: str, p: dict[str, float], h: float) -> np.ndarray:
         row[2] = p["V_reset"] - p["E_L"]
         if model == "iaf_psc_alpha":
             row[3] = p["V_min"] - p["E_L"]
-            row[4] = -tau_m / c_m * math.expm1(-h / tau_m)
+            row[4] = -tau_m / c_m * nest_expm1(-h / tau_m)
             row[5], row[6] = _alpha_propagators(p["tau_syn_ex"], tau_m, c_m, h)
             row[7], row[8] = _alpha_propagators(p["tau_syn_in"], tau_m, c_m, h)
-            row[9] = math.expm1(-h / tau_m)
+            row[9] = nest_expm1(-h / tau_m)
             row[10] = math.exp(-h / p["tau_syn_ex"])
             row[11] = math.exp(-h / p["tau_syn_in"])
             row[12] = h * row[10]

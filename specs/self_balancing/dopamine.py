@@ -6,8 +6,8 @@
 # Multiplier network: dopamine grows with |e| beyond 0.1 rad (respond harder to large errors).
 @nrp.MapVariable("error", scope=nrp.GLOBAL, initial_value=0.0)
 @nrp.MapVariable("previous", initial_value=None)
-@nrp.MapSpikeSource("dopamine_main", nrp.brain.dopamine_main, nrp.poisson, weight=1.0, delay=0.1)
-@nrp.MapSpikeSource("dopamine_mult", nrp.brain.dopamine_mult, nrp.poisson, weight=1.0, delay=0.1)
+@nrp.MapSpikeSource("dopamine_main", nrp.brain.dopamine_main, nrp.poisson, weight=1.0, delay=1.0)
+@nrp.MapSpikeSource("dopamine_mult", nrp.brain.dopamine_mult, nrp.poisson, weight=1.0, delay=1.0)
 @nrp.Robot2Neuron()
 def dopamine(t, error, previous, dopamine_main, dopamine_mult):
     magnitude = abs(error.value)

@@ -18,9 +18,9 @@ def gaussian_rates(error, size, width, peak):
 @nrp.MapVariable("error", scope=nrp.GLOBAL, initial_value=0.0)
 @nrp.MapVariable("velocity", scope=nrp.GLOBAL, initial_value=0.0)
 @nrp.MapSpikeSource("main", nrp.map_neurons(range(18), lambda i: nrp.brain.sensory_main[i]),
-                    nrp.poisson, weight=1.0, delay=0.1)
+                    nrp.poisson, weight=1.0, delay=1.0)
 @nrp.MapSpikeSource("mult", nrp.map_neurons(range(6), lambda i: nrp.brain.sensory_mult[i]),
-                    nrp.poisson, weight=1.0, delay=0.1)
+                    nrp.poisson, weight=1.0, delay=1.0)
 @nrp.Robot2Neuron()
 def encode_error(t, imu, pose, error, velocity, main, mult):
     reading, where = imu.value, pose.value

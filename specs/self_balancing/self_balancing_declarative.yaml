@@ -84,15 +84,15 @@ bibi:
         - {topic: /robot/cmd_vel, field: linear.x, gain: 0.015}
         - {topic: /robot/pose, field: position.x, gain: 0.01}
     - {kind: gaussian_encoder, name: encode_main, signal: error, population: sensory_main,
-       width: 1.0, peak_rate: 400.0, peak_full_at: 0.35, device: {weight: 1.0, delay: 0.1}}
+       width: 1.0, peak_rate: 400.0, peak_full_at: 0.35, device: {weight: 1.0, delay: 1.0}}
     - {kind: gaussian_encoder, name: encode_mult, signal: error, population: sensory_mult,
-       width: 0.8, peak_rate: 400.0, peak_full_at: 0.35, device: {weight: 1.0, delay: 0.1}}
+       width: 0.8, peak_rate: 400.0, peak_full_at: 0.35, device: {weight: 1.0, delay: 1.0}}
     - {kind: dopamine_rule, name: dopamine_main, signal: error, population: dopamine_main,
        baseline: 100.0, gain: 10000.0, decay: 0.867, max: 600.0,
-       device: {weight: 1.0, delay: 0.1}}
+       device: {weight: 1.0, delay: 1.0}}
     - {kind: dopamine_rule, name: dopamine_mult, signal: error, population: dopamine_mult,
        baseline: 100.0, gain: 1500.0, offset: 0.1, max: 600.0,
-       device: {weight: 1.0, delay: 0.1}}
+       device: {weight: 1.0, delay: 1.0}}
     - {kind: twist_decoder, name: drive, population: motor_main, readout: voltage_and_spikes,
        multiplier: {population: motor_mult, gain: 0.5}, sign_signal: error, gain: 1.0,
        mode: acceleration, limit: 1.5, topic: /robot/cmd_vel}

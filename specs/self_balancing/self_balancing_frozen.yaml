@@ -4,10 +4,8 @@
 experiment:
   name: Self-balancing robot, plasticity off (control)
   description: >-
-    A two-wheeled robot with a mass mounted high on its body learns to balance: the IMU pitch
-    error is encoded by Gaussian-tuned Poisson sensory neurons (18 main, 6 multiplier) feeding
-    one motor neuron each through dopamine-modulated STDP; dopamine rises when the error does
-    not shrink fast enough. A fall resets the robot; the weights persist.
+    The control for the learning experiment: the same robot and 28-neuron network with
+    plasticity off, so the initial random weights never change. It keeps falling.
   timeout: 300
   seed: 1
   environment:

@@ -4,6 +4,10 @@ weights never move."""
 
 from __future__ import annotations
 
+import json
+import subprocess
+import sys
+
 import numpy as np
 
 from bibikit.record import read_messages
@@ -59,3 +63,27 @@ def test_the_frozen_control_keeps_its_weights(tmp_path):
         assert len(history) == 40
         assert np.array_equal(history, np.repeat(history[:1], len(history), axis=0))
     assert summary["events"].get("fall", 0) >= 1
+
+
+def test_saved_weights_balance_a_fresh_pushed_run_from_the_first_second(tmp_path):
+    out = tmp_path / "trained.mcap"
+    summary = run_spec(FOLDER / "self_balancing_trained.yaml", out, duration=20.0, seed=11)
+    assert summary["events"].get("push_start") == 2
+    assert summary["events"].get("fall", 0) == 0
+    saved = json.loads((FOLDER / "trained_weights.json").read_text())
+    assert np.array_equal(weight_history(out, "main_plastic")[0], saved["main_plastic"])
+
+
+def test_the_saved_weights_are_what_the_command_exports(tmp_path):
+    """bibikit weights writes the last recorded weights of every projection."""
+    out = tmp_path / "short.mcap"
+    run_spec(FOLDER / "self_balancing.yaml", out, duration=1.0)
+    exported = tmp_path / "weights.json"
+    done = subprocess.run(
+        [sys.executable, "-m", "bibikit", "weights", str(out), "--out", str(exported)],
+        capture_output=True, text=True, check=False,
+    )
+    assert done.returncode == 0, done.stderr
+    saved = json.loads(exported.read_text())
+    assert saved["main_plastic"] == weight_history(out, "main_plastic")[-1].tolist()
+    assert len(saved["mult_plastic"]) == 6

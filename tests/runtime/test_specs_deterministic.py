@@ -23,3 +23,12 @@ def test_two_runs_give_the_same_digest(entry, tmp_path):
     second = run_spec(entry, tmp_path / "second.mcap", duration=1.0)
     assert first["digest"] == second["digest"]
     assert first["sim_time_s"] == pytest.approx(1.0)
+
+
+def test_the_xml_and_yaml_spellings_are_one_experiment():
+    from bibikit.spec import load
+
+    xml = load(SPECS / "self_balancing" / "self_balancing.exc").model
+    yaml = load(SPECS / "self_balancing" / "self_balancing.yaml").model
+    assert xml.bibi == yaml.bibi
+    assert xml.experiment.model_copy(update={"bibi_conf": None}) == yaml.experiment
