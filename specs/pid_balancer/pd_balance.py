@@ -15,7 +15,8 @@ def pd_balance(t, imu, speed, travel):
     reading = imu.value
     if reading is None:
         return None
-    accel = KP * reading.pitch + KD * reading.angular_velocity.y + KV * speed.value + KX * travel.value
+    rate = reading.angular_velocity.y
+    accel = KP * reading.pitch + KD * rate + KV * speed.value + KX * travel.value
     travel.value = travel.value + speed.value * PERIOD
     speed.value = max(-MAX_SPEED, min(MAX_SPEED, speed.value + accel * PERIOD))
     return geometry_msgs.msg.Twist(linear=geometry_msgs.msg.Vector3(x=speed.value))
