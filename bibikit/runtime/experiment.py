@@ -23,6 +23,7 @@ from types import TracebackType
 from typing import Any, Self
 
 from bibikit.brain import get_engine
+from bibikit.brain.plan import NetworkPlan
 from bibikit.errors import UserError
 from bibikit.record import Recorder, base_manifest
 from bibikit.runtime.plan import RunPlan
@@ -83,14 +84,27 @@ class Experiment:
         for tf in plan.declarative_tfs:
             self.tfs.add_declarative(tf.kind, tf.config, where=tf.where)
         network = self.tfs.extend_plan(plan.network)
-        options = {"rng_seed": plan.seed} if engine == "nest" else {}
+        try:
+            self._build(network, engine, threads, gui)
+        except BaseException:
+            self._release()
+            raise
+        self.recorder = Recorder(out, manifest=self._manifest(), attachments=plan.attachments)
+        self.topics = TopicRecorder(self.recorder, plan, network.resolution_ms)
+        self._sensors = self._world.sensor_messages() if self._world else {}
+
+    def _build(self, network: NetworkPlan, engine: str, threads: int, gui: bool) -> None:
+        options = {"rng_seed": self.plan.seed} if engine == "nest" else {}
         self._engine = get_engine(engine)(network, threads=threads, **options)
         self.tfs.bind(self._engine)
-        if plan.world is not None:
+        if self.plan.world is not None:
             from bibikit.world import World
 
-            self._world = World(plan.world, seed=plan.seed, gui=gui)
-        manifest = base_manifest(
+            self._world = World(self.plan.world, seed=self.plan.seed, gui=gui)
+
+    def _manifest(self) -> dict[str, Any]:
+        plan = self.plan
+        return base_manifest(
             experiment=plan.name,
             seed=plan.seed,
             engine={"name": self._engine.name, **self._engine.settings()},
@@ -103,9 +117,13 @@ class Experiment:
                 {"file": name, "sha256": digest} for name, digest in self.tfs.sources
             ],
         )
-        self.recorder = Recorder(out, manifest=manifest, attachments=plan.attachments)
-        self.topics = TopicRecorder(self.recorder, plan, network.resolution_ms)
-        self._sensors = self._world.sensor_messages() if self._world else {}
+
+    def _release(self) -> None:
+        """Close the world and the engine (each safe to close twice)."""
+        if self._world is not None:
+            self._world.close()
+        if self._engine is not None:
+            self._engine.close()
 
     # -- stepping --------------------------------------------------------------------------
     @property
@@ -205,10 +223,7 @@ class Experiment:
         for name, text in self.tfs.csv_files().items():
             self.recorder.attach(f"csv/{name}", text.encode("utf-8"), self.now_ns)
         digest = self.recorder.close(f"{status}: {reason}" if reason else status)
-        if self._world is not None:
-            self._world.close()
-        if self._engine is not None:
-            self._engine.close()
+        self._release()
         return digest
 
     def __enter__(self) -> Self:

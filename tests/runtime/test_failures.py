@@ -77,3 +77,28 @@ def test_an_interrupted_run_leaves_a_valid_recording(tmp_path):
     imu = [t for topic, t, _ in read_messages(out) if topic == "/robot/imu"]
     assert imu[-1] == 400_000_000
     assert events(out)[-1]["data"]["status"] == "interrupted"
+
+
+def test_ctrl_c_exits_130_and_finishes_the_recording(tmp_path):
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    from tests.runtime.helpers import SPECS
+
+    out = tmp_path / "ctrl_c.mcap"
+    process = subprocess.Popen(
+        [sys.executable, "-m", "bibikit", "run", str(SPECS / "pid_balancer" / "pid_balancer.yaml"),
+         "--duration", "600", "--out", str(out)],
+        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+    )
+    deadline = time.monotonic() + 60
+    while not (out.exists() and out.stat().st_size > 100_000) and time.monotonic() < deadline:
+        time.sleep(0.1)
+    process.send_signal(signal.SIGINT)
+    _, stderr = process.communicate(timeout=60)
+    assert process.returncode == 130, stderr
+    assert "Traceback" not in stderr
+    assert verify(out).ok
+    assert events(out)[-1]["data"]["status"] == "interrupted"
