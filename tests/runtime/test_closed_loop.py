@@ -102,3 +102,42 @@ def test_cli_run_prints_the_summary(tmp_path):
     assert summary["sim_time_s"] == pytest.approx(0.5)
     assert summary["recording"] == str(out)
     assert read_manifest(out)["overrides"] == ["experiment.seed=3"]
+
+
+def rewrite_with_attachment(source: Path, target: Path, name: str, data: bytes) -> None:
+    """Copy a recording, replacing one attachment (as if the spec had been edited)."""
+    from mcap.reader import make_reader
+    from mcap.writer import Writer
+
+    with source.open("rb") as stream, target.open("wb") as sink:
+        reader = make_reader(stream)
+        writer = Writer(sink)
+        writer.start()
+        summary = reader.get_summary()
+        schemas = {sid: writer.register_schema(s.name, s.encoding, s.data)
+                   for sid, s in summary.schemas.items()}
+        channels = {cid: writer.register_channel(c.topic, c.message_encoding, schemas[c.schema_id])
+                    for cid, c in summary.channels.items()}
+        for record in reader.iter_metadata():
+            writer.add_metadata(record.name, record.metadata)
+        for attachment in reader.iter_attachments():
+            writer.add_attachment(0, 0, attachment.name, attachment.media_type,
+                                  data if attachment.name == name else attachment.data)
+        for _, channel, message in reader.iter_messages(log_time_order=False):
+            writer.add_message(channels[channel.id], message.log_time, message.data,
+                               message.publish_time)
+        writer.finish()
+
+
+def test_replay_of_an_edited_recording_reports_the_mismatch(tmp_path):
+    out = tmp_path / "run.mcap"
+    run_spec(SELF_BALANCING, out, duration=1.0)
+    drive = (SELF_BALANCING.parent / "drive.py").read_text()
+    edited = tmp_path / "edited.mcap"
+    rewrite_with_attachment(out, edited, "drive.py",
+                            drive.replace("PERIOD = 0.02", "PERIOD = 0.04").encode())
+    done = subprocess.run([sys.executable, "-m", "bibikit", "replay", str(edited), "--json"],
+                          capture_output=True, text=True, check=False)
+    assert done.returncode == 1, done.stderr
+    result = json.loads(done.stdout.strip().splitlines()[-1])
+    assert result["match"] is False and result["recorded"] != result["replayed"]

@@ -1,11 +1,8 @@
-"""The same closed-loop spec on the numpy engine and on NEST gives the same run.
+"""The same closed-loop spec on the numpy engine and on NEST gives the same run, bit for bit.
 
-With a spike-count readout the command depends on spikes alone, so the whole loop (spikes,
-commands, IMU, pose) must agree exactly for 10 s; membrane potentials may differ in the last
-bits of a double (the engines sum the same terms in another order), weights not at all. With a
-membrane-potential readout those last bits reach the speed command, and the chaotic physics
-then amplifies them: the test checks that everything is identical up to the first command that
-differs, and that this command differs in rounding only.
+Spikes, membrane potentials and weights agree exactly, so the speed commands, the physics and
+the whole recording do too. Where they would not, ``first_divergence`` names the first message
+that differs (topic, time and both payloads), which says where to look.
 """
 
 from __future__ import annotations
@@ -34,9 +31,9 @@ def both_engines(tmp_path, duration: float, overrides: tuple[str, ...] = ()):
     return runs
 
 
-def first_divergence(a, b, tolerance: float = 1e-9):
-    """(topic, time, numpy message, nest message) of the first difference beyond rounding of
-    membrane potentials, or None."""
+def first_divergence(a, b, tolerance: float = 0.0):
+    """(topic, time, numpy message, nest message) of the first difference (membrane
+    potentials may differ by ``tolerance`` mV), or None."""
     assert len(a) == len(b)
     for (topic, time, x), (topic_b, time_b, y) in zip(a, b, strict=True):
         assert (topic, time) == (topic_b, time_b)
@@ -56,11 +53,13 @@ def test_spike_readout_runs_agree_for_10_s(tmp_path):
     assert spikes > 50
 
 
-def test_voltage_readout_runs_agree_until_a_rounding_difference(tmp_path):
-    numpy_run, nest_run = both_engines(tmp_path, 3.0)
-    divergence = first_divergence(numpy_run, nest_run)
-    if divergence is None:
-        return
-    topic, time, x, y = divergence
-    assert topic == "/robot/cmd_vel", f"diverged first at {topic} t={time} ns: {x} vs {y}"
-    assert x["linear"]["x"] == pytest.approx(y["linear"]["x"], rel=1e-12, abs=1e-15)
+def test_the_shipped_experiment_records_the_same_digest_on_both_engines(tmp_path):
+    digests = []
+    for engine in ("numpy", "nest"):
+        summary = run_spec(SPECS / "self_balancing" / "self_balancing.exc",
+                           tmp_path / f"{engine}.mcap", duration=10.0, engine=engine)
+        digests.append(summary["digest"])
+    if digests[0] != digests[1]:
+        divergence = first_divergence(list(read_messages(tmp_path / "numpy.mcap")),
+                                      list(read_messages(tmp_path / "nest.mcap")), tolerance=0.0)
+        pytest.fail(f"digests differ; first divergence: {divergence}")
