@@ -141,3 +141,31 @@ def test_replay_of_an_edited_recording_reports_the_mismatch(tmp_path):
     assert done.returncode == 1, done.stderr
     result = json.loads(done.stdout.strip().splitlines()[-1])
     assert result["match"] is False and result["recorded"] != result["replayed"]
+
+
+BRAIN_ONLY = """\
+experiment: {name: brain alone, timeout: 1.0, seed: 4}
+bibi:
+  brain:
+    populations:
+      - {name: driven, model: iaf_psc_alpha, size: 3, params: {I_e: 400.0}}
+      - {name: silent, model: iaf_psc_alpha, size: 2}
+    projections:
+      - {name: drive, source: driven, target: silent, weight: 2000.0, delay: 2.0}
+  recording: {voltages: [silent]}
+"""
+
+
+def test_a_spec_without_a_body_runs_the_brain_alone(tmp_path):
+    spec = tmp_path / "brain.yaml"
+    spec.write_text(BRAIN_ONLY)
+    out = tmp_path / "brain.mcap"
+    summary = run_spec(spec, out, duration=1.0)
+    assert summary["sim_time_s"] == pytest.approx(1.0)
+    topics = {topic for topic, _, _ in read_messages(out)}
+    assert not any(topic.startswith("/robot/") for topic in topics)
+    driven = sum(len(m["neurons"]) for _, m in topic_values(out, "/brain/driven/spikes"))
+    silent = sum(len(m["neurons"]) for _, m in topic_values(out, "/brain/silent/spikes"))
+    # 400 pA into the NEST-default iaf_psc_alpha fires regularly; 2 nA synapses relay it
+    assert driven > 3 * 10 and silent > 0
+    assert len(topic_values(out, "/brain/silent/voltage")) == 50
