@@ -28,7 +28,8 @@ SPEC = Path(__file__).resolve().parents[1] / "specs" / "self_balancing" / "self_
 
 
 def timed_run(plan, engine: str, out: Path) -> float:
-    """Wall seconds of one recorded closed-loop run (building excluded)."""
+    """Wall seconds of one recorded closed-loop run (building the world, the network and the
+    engine, including loading numba's compiled kernel, excluded)."""
     experiment = Experiment(plan, out=out, engine=engine)
     started = time.perf_counter()
     experiment.run()

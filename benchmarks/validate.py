@@ -1,14 +1,17 @@
 """How long ``bibikit validate`` takes for a whole process (start-up, imports, checks).
 
-The budget is 0.3 s per spec: validation runs in editors and CI on every save. Also lists
-which heavy modules the process imported (none of pybullet, nest, numba, mcap or the runtime
-may be). Usage: ``python benchmarks/validate.py [SPEC ...] [--repeat N] [--json]``.
+The budget is 0.3 s per spec: validation runs in editors and CI on every save. By default it
+times every shipped spec (``specs/*/*.exc``, ``specs/*/*.yaml``), a test spec and an NRP
+experiment. Also lists which heavy modules the process imported (none of pybullet, nest, numba,
+mcap or the runtime may be). Usage: ``python benchmarks/validate.py [SPEC ...] [--repeat N]
+[--json]``.
 """
 
 from __future__ import annotations
 
 import argparse
 import json
+import os
 import resource
 import statistics
 import subprocess
@@ -17,7 +20,9 @@ import time
 from pathlib import Path
 
 REPO = Path(__file__).resolve().parents[1]
+SHIPPED_SPECS = sorted([*REPO.glob("specs/*/*.exc"), *REPO.glob("specs/*/*.yaml")])
 DEFAULT_SPECS = [
+    *SHIPPED_SPECS,
     REPO / "tests" / "spec" / "data" / "balancer" / "balancer.yaml",
     REPO.parent / "shared" / "nrp" / "experiments" / "manipulation_RL" / "ExDManipulationRL.exc",
 ]
@@ -71,7 +76,12 @@ def main() -> None:
     args = parser.parse_args()
     specs = [p for p in (args.specs or DEFAULT_SPECS) if p.exists()]
     baseline = statistics.median(_time_python() for _ in range(args.repeat))
-    result: dict[str, object] = {"python_startup_s": round(baseline, 4), "budget_s": BUDGET_S}
+    result: dict[str, object] = {
+        "python_startup_s": round(baseline, 4),
+        "budget_s": BUDGET_S,
+        # then every run also compiles bibikit's modules (the editable install has no .pyc): ~30 ms
+        "bytecode_writes_off": bool(os.environ.get("PYTHONDONTWRITEBYTECODE")),
+    }
     per_spec = {}
     for spec in specs:
         runs = [time_once(spec) for _ in range(args.repeat)]

@@ -88,13 +88,19 @@ class NumpyEngine(Engine):
             self._dc_offset[name] = offset
             offset += targets.size
         self._pending: dict[str, Sequence[np.ndarray]] = {}
+        self._input_channels = {  # virtual source of each channel of each spike input
+            name: lay.input_channel0[name] + np.arange(nch, dtype=np.int64)
+            for name, nch in lay.input_nch.items()
+        }
         self._pop_starts = np.array([sl.start for sl in lay.pop_slice.values()], np.int64)
+        self._pop_numbers = np.arange(self._pop_starts.size + 1)
         self._out = reference_kernel.empty_outputs(0)
         self._carry = list(reference_kernel.empty_outputs(0))  # last slice, not yet delivered
         self._carry_inputs = (np.zeros(0, np.int64), np.zeros(0, np.int64))
         self._last: dict[str, SpikeBatch] = {
             p: SpikeBatch(np.zeros(0, np.int64), np.zeros(0, np.int64)) for p in lay.pop_slice
         }
+        self._load_kernel()
 
     @property
     def step(self) -> int:
@@ -138,22 +144,51 @@ class NumpyEngine(Engine):
                 f"smallest delay ({lay.min_delay} steps of {lay.resolution_ms} ms)"
             )
         in_src, in_stamp = self._input_events(steps)
-        in_src = np.concatenate([self._carry_inputs[0], in_src])
-        in_stamp = np.concatenate([self._carry_inputs[1], in_stamp])
-        carry = [a.copy() for a in self._carry]
-        n_carry = carry[0].size
+        if self._carry_inputs[0].size:
+            in_src = np.concatenate([self._carry_inputs[0], in_src])
+            in_stamp = np.concatenate([self._carry_inputs[1], in_stamp])
+        n_carry = self._carry[0].size
         need = lay.n_neurons * steps + n_carry
         if self._out[0].size < need:
             self._out = reference_kernel.empty_outputs(need)
-        for out, part in zip(self._out, carry, strict=True):
+        for out, part in zip(self._out, self._carry, strict=True):
             out[:n_carry] = part
+        count, first_spike, first_input = self._kernel.run(
+            *self._kernel_arguments(steps, in_src, in_stamp, n_carry)
+        )
+        out_node, out_stamp, out_mult = self._out
+        self._step += steps
+        self._pending.clear()
+        self._carry = [a[first_spike:count].copy() for a in self._out]
+        self._carry_inputs = (in_src[first_input:], in_stamp[first_input:])
+        self._last = self._split(
+            out_node[n_carry:count], out_stamp[n_carry:count], out_mult[n_carry:count]
+        )
+
+    def _load_kernel(self) -> None:
+        """Have numba load (or compile) the kernel's machine code for this network's argument
+        types now, while the engine is built, rather than inside the first period."""
+        compile_for = getattr(self._kernel.run, "compile", None)
+        if compile_for is None:
+            return
+        import numba
+
+        none = np.zeros(0, np.int64)
+        arguments = self._kernel_arguments(self._layout.min_delay, none, none, 0)
+        compile_for(tuple(numba.typeof(value) for value in arguments))
+
+    def _kernel_arguments(
+        self, steps: int, in_src: np.ndarray, in_stamp: np.ndarray, n_carry: int
+    ) -> tuple[Any, ...]:
+        """The arguments of :func:`bibikit.brain.kernel.run` for the next ``steps``."""
+        lay = self._layout
         x1, dx1, x2, dx2, y0 = self._syn
         bex, binh, bcur = self._buffers
         kplus, cel, nda, tlast = self._plastic
         hist_t, hist_k, hist_c, hist_n, hist_end = self._hist
         dopa_s, dopa_t, dopa_m, dopa_n = self._dopa
         out_node, out_stamp, out_mult = self._out
-        count, first_spike, first_input = self._kernel.run(
+        return (
             self._step,
             steps,
             lay.min_delay,
@@ -219,13 +254,6 @@ class NumpyEngine(Engine):
             out_stamp,
             out_mult,
         )
-        self._step += steps
-        self._pending.clear()
-        self._carry = [a[first_spike:count].copy() for a in self._out]
-        self._carry_inputs = (in_src[first_input:], in_stamp[first_input:])
-        self._last = self._split(
-            out_node[n_carry:count], out_stamp[n_carry:count], out_mult[n_carry:count]
-        )
 
     def spikes(self) -> Mapping[str, SpikeBatch]:
         return self._last
@@ -282,19 +310,17 @@ class NumpyEngine(Engine):
 
     def _input_events(self, steps: int) -> tuple[np.ndarray, np.ndarray]:
         """The pending spike trains as (virtual source, stamp) sorted by stamp."""
-        sources, stamps = [], []
-        lo, hi = self._step, self._step + steps
-        for name, trains in self._pending.items():
-            first = self._layout.input_channel0[name]
-            lengths = [t.size for t in trains]
-            stamp = np.concatenate(trains) if trains else np.zeros(0, np.int64)
-            if stamp.size and (stamp.min() <= lo or stamp.max() > hi):
-                raise ValueError(f"spike input '{name}': times must be in ({lo}, {hi}] steps")
-            sources.append(np.repeat(np.arange(first, first + len(trains)), lengths))
-            stamps.append(stamp)
-        if not stamps:
+        if not self._pending:
             return np.zeros(0, np.int64), np.zeros(0, np.int64)
-        src, stamp = np.concatenate(sources), np.concatenate(stamps)
+        lo, hi = self._step, self._step + steps
+        trains = [train for pending in self._pending.values() for train in pending]
+        stamp = np.concatenate(trains) if trains else np.zeros(0, np.int64)
+        if stamp.size and (stamp.min() <= lo or stamp.max() > hi):
+            for name, pending in self._pending.items():
+                if any(t.size and (t.min() <= lo or t.max() > hi) for t in pending):
+                    raise ValueError(f"spike input '{name}': times must be in ({lo}, {hi}] steps")
+        channels = np.concatenate([self._input_channels[name] for name in self._pending])
+        src = np.repeat(channels, [t.size for t in trains])
         order = np.argsort(stamp, kind="stable")
         return src[order], stamp[order]
 
@@ -307,8 +333,9 @@ class NumpyEngine(Engine):
         starts = self._pop_starts
         pop = np.searchsorted(starts, node, side="right") - 1
         order = np.argsort(pop, kind="stable")
-        node, stamp = node[order] - starts[pop[order]], stamp[order]
-        bounds = np.searchsorted(pop[order], np.arange(starts.size + 1)).tolist()
+        pop = pop[order]
+        node, stamp = node[order] - starts[pop], stamp[order]
+        bounds = np.searchsorted(pop, self._pop_numbers).tolist()
         return {
             name: SpikeBatch(node[bounds[k] : bounds[k + 1]], stamp[bounds[k] : bounds[k + 1]])
             for k, name in enumerate(self._layout.pop_slice)

@@ -16,12 +16,16 @@ class MessageDigest:
 
     def __init__(self) -> None:
         self._hash = hashlib.sha256()
+        self._topic_prefixes: dict[str, bytes] = {}
         self.count = 0
 
     def update(self, topic: str, log_time_ns: int, payload: bytes) -> None:
         """Add one message (in the order it was recorded)."""
+        prefix = self._topic_prefixes.get(topic)
+        if prefix is None:
+            prefix = self._topic_prefixes[topic] = topic.encode("utf-8") + b"\0"
         self._hash.update(b"".join((
-            topic.encode("utf-8"), b"\0", log_time_ns.to_bytes(8, "little", signed=False),
+            prefix, log_time_ns.to_bytes(8, "little", signed=False),
             len(payload).to_bytes(8, "little", signed=False), payload)))
         self.count += 1
 

@@ -3,6 +3,6 @@
 from __future__ import annotations
 
 from bibikit.runtime.compile import CompileError, compile_spec
-from bibikit.runtime.experiment import Experiment, RunError
+from bibikit.runtime.experiment import Experiment
 
-__all__ = ["CompileError", "Experiment", "RunError", "compile_spec"]
+__all__ = ["CompileError", "Experiment", "compile_spec"]

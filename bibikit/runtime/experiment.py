@@ -32,10 +32,6 @@ from bibikit.simtime import NS_PER_S, steps_per
 from bibikit.tf import MONITOR_SCHEMAS, TFHost
 
 
-class RunError(UserError):
-    """The run failed (a transfer function raised, the physics diverged, ...)."""
-
-
 class Experiment:
     """One run of a compiled experiment, recorded to ``out``.
 

@@ -11,16 +11,18 @@ from collections.abc import Mapping
 from typing import Any
 
 from bibikit.brain.engine import Engine
-from bibikit.msgs import to_dict
 from bibikit.msgs.geometry import Twist
 from bibikit.msgs.sensor import Imu
 from bibikit.record import Recorder
 from bibikit.record import schemas as s
+from bibikit.record.templates import MessageTemplate, encode_pose_in_frame, encode_spikes
 from bibikit.runtime.plan import RunPlan
 
 IMU_TOPIC = "/robot/imu"
 CMD_VEL_TOPIC = "/robot/cmd_vel"
 POSE_TOPIC = "/robot/pose"
+_IMU = MessageTemplate(Imu)
+_TWIST = MessageTemplate(Twist)
 
 
 class TopicRecorder:
@@ -34,6 +36,7 @@ class TopicRecorder:
         self._weights = plan.recording.weights
         self._every = plan.recording.every
         self._period = 0
+        self._spike_topics = [(name, f"/brain/{name}/spikes") for name in self._populations]
         if plan.world is not None:
             recorder.register(IMU_TOPIC, *s.IMU)
             recorder.register(CMD_VEL_TOPIC, *s.TWIST)
@@ -58,19 +61,18 @@ class TopicRecorder:
         if world is not None:
             for message in sensors.values():
                 if isinstance(message, Imu):
-                    write(IMU_TOPIC, now_ns, to_dict(message))
+                    write(IMU_TOPIC, now_ns, _IMU.encode(message))
                     break
             for message in commands.values():
                 if isinstance(message, Twist):
-                    write(CMD_VEL_TOPIC, now_ns, to_dict(message))
+                    write(CMD_VEL_TOPIC, now_ns, _TWIST.encode(message))
                     break
             position, orientation = world.base_pose()
-            write(POSE_TOPIC, now_ns, s.pose_in_frame(now_ns, position, orientation))
+            write(POSE_TOPIC, now_ns, encode_pose_in_frame(now_ns, position, orientation))
         spikes = engine.spikes()
-        for name in self._populations:
+        for name, topic in self._spike_topics:
             batch = spikes[name]
-            payload = s.spikes_payload(batch.neuron, batch.step, self._resolution_ms)
-            write(f"/brain/{name}/spikes", now_ns, payload)
+            write(topic, now_ns, encode_spikes(batch.neuron, batch.step, self._resolution_ms))
         self._period += 1
         if self._period % self._every:
             return

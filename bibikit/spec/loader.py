@@ -1,7 +1,9 @@
 """Loading a spec: read and parse its files, apply overrides, build the model, run the checks.
 
 One pass collects every problem (parse errors, model errors, cross-reference and file
-checks) as :class:`Diagnostic` s; nothing in the spec is executed.
+checks) as :class:`Diagnostic` s; nothing in the spec is executed. The codecs, the checks and
+the error translation are imported when first needed (an .exc spec never loads PyYAML), which
+keeps ``bibikit validate`` fast.
 """
 
 from __future__ import annotations
@@ -12,16 +14,13 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-import yaml
 from pydantic import BaseModel, ValidationError
 
 from bibikit.errors import UserError
 from bibikit.spec.diagnostics import Diagnostic, Location, SpecError, make, sort_key
 from bibikit.spec.files import EscapesRoot, ReadFailure, display_name, read_capped, resolve_ref
 from bibikit.spec.model import SpecModel
-from bibikit.spec.sourcemap import PathKey, SourceMap, dotted
-from bibikit.spec.validation_errors import from_validation_error
-from bibikit.spec.yaml_codec import Parsed, parse_yaml
+from bibikit.spec.sourcemap import Parsed, PathKey, SourceMap, dotted
 
 XML_SUFFIXES = (".exc", ".bibi", ".xml")
 YAML_SUFFIXES = (".yaml", ".yml")
@@ -141,6 +140,8 @@ def parse_file(path: Path, shown: str) -> tuple[Parsed, bytes | None]:
                 Parsed(None, SourceMap(), [make(Location(shown), "", f"not UTF-8: {error}")]),
                 data,
             )
+        from bibikit.spec.yaml_codec import parse_yaml
+
         return parse_yaml(text, shown), data
     from bibikit.spec.xml_reader import parse_xml
 
@@ -191,6 +192,8 @@ def collect(path: Path, overrides: Sequence[str] = ()) -> tuple[SpecModel | None
     try:
         model = SpecModel.model_validate(data)
     except ValidationError as error:
+        from bibikit.spec.validation_errors import from_validation_error
+
         ctx.problems.extend(from_validation_error(error, data, ctx.where, Location(ctx.entry)))
         return None, ctx
     return model, ctx
@@ -258,6 +261,8 @@ def _follow_bibi(data: dict[str, Any], path: Path, ctx: _Context) -> None:
 
 
 def _apply_override(data: dict[str, Any], text: str, index: int, ctx: _Context) -> None:
+    import yaml
+
     where = Location(f"--set {text}", 1, 1)
     key, sep, raw = text.partition("=")
     if not sep or not key.strip():

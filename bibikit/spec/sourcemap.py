@@ -7,8 +7,10 @@ attribute and element they read; errors and runtime messages map a model path ba
 from __future__ import annotations
 
 from collections.abc import Sequence
+from dataclasses import dataclass, field
+from typing import Any
 
-from bibikit.spec.diagnostics import Location
+from bibikit.spec.diagnostics import Diagnostic, Location
 
 PathKey = tuple[str | int, ...]
 
@@ -55,3 +57,12 @@ class SourceMap:
                 return self._where[path]
             path = path[:-1]
         return self._where.get((), default)
+
+
+@dataclass
+class Parsed:
+    """Plain data a codec read from one file, where each node was, and the problems found."""
+
+    data: Any
+    where: SourceMap
+    problems: list[Diagnostic] = field(default_factory=list)

@@ -9,7 +9,6 @@ generically, guided by the model's field types.
 
 from __future__ import annotations
 
-import re
 from typing import Any
 
 from lxml import etree
@@ -18,7 +17,8 @@ from pydantic import BaseModel
 from bibikit.spec import model as m
 from bibikit.spec.diagnostics import Diagnostic, Location, did_you_mean, make
 from bibikit.spec.introspect import field_names, literal_value, shape_of
-from bibikit.spec.sourcemap import PathKey, SourceMap, dotted
+from bibikit.spec.sourcemap import Parsed, PathKey, SourceMap, dotted
+from bibikit.spec.xml_columns import attribute_start, tag_start
 from bibikit.spec.xml_names import (
     BIBI_NS,
     BIBI_TF_KINDS,
@@ -29,7 +29,6 @@ from bibikit.spec.xml_names import (
     XSI_NS,
     XSI_TYPE,
 )
-from bibikit.spec.yaml_codec import Parsed
 
 
 def _parser() -> etree.XMLParser:
@@ -58,16 +57,15 @@ class _Reader:
         line = el.sourceline or 1
         local = etree.QName(el).localname
         text = self.lines[line - 1] if 0 < line <= len(self.lines) else ""
-        found = re.search(r"<([\w.-]+:)?" + re.escape(local) + r"\b", text)
-        return Location(self.file, line, found.start() + 1 if found else 1)
+        found = tag_start(text, local)
+        return Location(self.file, line, found + 1 if found is not None else 1)
 
     def attr_loc(self, el: etree._Element, name: str) -> Location:
         start = el.sourceline or 1
-        pattern = re.compile(r"(?<![\w:.-])([\w.-]+:)?" + re.escape(name) + r"\s*=")
         for line in range(start, min(start + 40, len(self.lines) + 1)):
-            found = pattern.search(self.lines[line - 1])
-            if found:
-                return Location(self.file, line, found.start() + 1)
+            found = attribute_start(self.lines[line - 1], name)
+            if found is not None:
+                return Location(self.file, line, found + 1)
         return self.loc(el)
 
     def error(self, where: Location, path: PathKey, message: str, hint: str | None = None):

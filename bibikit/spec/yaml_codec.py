@@ -6,13 +6,12 @@ first so every key and value keeps its line and column, then built into plain da
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
 from typing import Any
 
 import yaml
 
 from bibikit.spec.diagnostics import Diagnostic, Location, make
-from bibikit.spec.sourcemap import PathKey, SourceMap, dotted
+from bibikit.spec.sourcemap import Parsed, PathKey, SourceMap, dotted
 
 MAX_NODES = 200_000
 MAX_ALIAS_VISITS = 10_000
@@ -21,15 +20,6 @@ _PLAIN_TAGS = ("tag:yaml.org,2002:map", "tag:yaml.org,2002:seq")
 
 class MarkedLoader(yaml.SafeLoader):
     """The safe loader; composition keeps node marks for the source map."""
-
-
-@dataclass
-class Parsed:
-    """Plain data read from one file, where each node was, and the problems found reading."""
-
-    data: Any
-    where: SourceMap
-    problems: list[Diagnostic] = field(default_factory=list)
 
 
 class _TooLarge(Exception):

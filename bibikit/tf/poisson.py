@@ -28,11 +28,21 @@ def poisson_trains(
         resolution_ms: step width (ms).
     """
     expected = np.maximum(np.asarray(rates_hz, dtype=np.float64), 0.0)
-    counts = rng.poisson(expected * (n_steps * resolution_ms / 1000.0))
-    steps = rng.integers(1, n_steps + 1, size=int(counts.sum()), dtype=np.int64)
-    if len(counts) == 1:
+    means = expected * (n_steps * resolution_ms / 1000.0)
+    # Shortcuts that draw the same numbers: a scalar Poisson draw is a one-element array's
+    # draw at a tenth of the cost, and drawing no steps draws nothing (tests check both).
+    if len(means) == 1:
+        count = rng.poisson(float(means[0]))
+        if count == 0:
+            return [np.empty(0, np.int64)]
+        steps = rng.integers(1, n_steps + 1, size=count, dtype=np.int64)
         steps.sort()
         return [steps + start_step]
+    counts = rng.poisson(means)
+    total = int(counts.sum())
+    if total == 0:  # most periods of low-rate channels
+        return [np.empty(0, np.int64) for _ in counts]
+    steps = rng.integers(1, n_steps + 1, size=total, dtype=np.int64)
     # sort by (channel, step) in one pass: channel c's steps occupy keys c·(n + 1) + step
     keys = np.repeat(np.arange(len(counts), dtype=np.int64) * (n_steps + 1), counts) + steps
     keys.sort()

@@ -112,6 +112,7 @@ class Body:
             for link in (BASE, *self.all_joints)
         }
         self.base_link = self.link(plan.base_link or base_name, "base_link", plan.where)
+        self._frames: dict[int, LinkFrame] = {}
 
     def link(self, name: str, field_name: str, where: str = "") -> int:
         """The link index of ``name``; a WorldError naming the valid links otherwise."""
@@ -134,7 +135,20 @@ class Body:
         )
 
     def frame(self, link: int) -> LinkFrame:
-        """The world-frame state of ``link`` (link frame, centre of mass, velocities)."""
+        """The world-frame state of ``link`` (link frame, centre of mass, velocities).
+
+        Read from pybullet once per physics state and kept until :meth:`forget_frames`
+        (the arrays are read-only, so every caller sees the same values)."""
+        frame = self._frames.get(link)
+        if frame is None:
+            frame = self._frames[link] = self._read_frame(link)
+        return frame
+
+    def forget_frames(self) -> None:
+        """Drop the kept frames: call after anything that changes the physics state."""
+        self._frames.clear()
+
+    def _read_frame(self, link: int) -> LinkFrame:
         c = self.client
         if link == BASE:
             com, com_orn = p.getBasePositionAndOrientation(self.id, physicsClientId=c)
@@ -143,17 +157,18 @@ class Body:
             orn = quaternion_multiply(com_orn, quaternion_conjugate(local_orn))
             com_arr = np.array(com)
             origin = com_arr - matrix_from_quaternion(orn) @ np.array(local_pos)
-            return LinkFrame(origin, orn, com_arr, np.array(lin), np.array(ang))
-        state = p.getLinkState(
-            self.id, link, computeLinkVelocity=1, computeForwardKinematics=1, physicsClientId=c
-        )
-        return LinkFrame(
-            np.array(state[4]),
-            tuple(state[5]),
-            np.array(state[0]),
-            np.array(state[6]),
-            np.array(state[7]),
-        )
+            arrays = origin, com_arr, np.array(lin), np.array(ang)
+        else:
+            state = p.getLinkState(
+                self.id, link, computeLinkVelocity=1, computeForwardKinematics=1,
+                physicsClientId=c,
+            )
+            orn = tuple(state[5])
+            arrays = np.array(state[4]), np.array(state[0]), np.array(state[6]), np.array(state[7])
+        for array in arrays:
+            array.setflags(write=False)
+        position, com_position, linear_velocity, angular_velocity = arrays
+        return LinkFrame(position, orn, com_position, linear_velocity, angular_velocity)
 
     def place_base(self, position: tuple[float, float, float], orientation: tuple[float, ...]):
         """Put the base's link frame at ``position`` (m) with ``orientation``, at rest."""
@@ -166,6 +181,7 @@ class Body:
         p.resetBaseVelocity(self.id, [0.0, 0.0, 0.0], [0.0, 0.0, 0.0], physicsClientId=self.client)
         for joint in self.all_joints:
             p.resetJointState(self.id, joint, 0.0, 0.0, physicsClientId=self.client)
+        self.forget_frames()
 
     def state(self) -> np.ndarray:
         """Base COM pose and velocities, then every joint's position and velocity (float64)."""

@@ -20,7 +20,7 @@ import pybullet as p
 from bibikit.seeding import check_seed, stream
 from bibikit.simtime import NS_PER_S, ms_to_ns, steps_per
 from bibikit.world.actuators import DiffDrive, JointMotors
-from bibikit.world.body import BASE, Body, load_model
+from bibikit.world.body import BASE, Body, LinkFrame, load_model
 from bibikit.world.errors import WorldError, check_positive
 from bibikit.world.events import Event, PushSchedule
 from bibikit.world.plan import PushPlan, WorldPlan
@@ -250,12 +250,15 @@ class World:
                 for imu in self.imus:
                     imu.before_last_substep()
             p.stepSimulation(physicsClientId=c)
+            self.body.forget_frames()
         self.time_ns += period_ns
         self._readings = None
         self._check_divergence()
 
     def _check_divergence(self) -> None:
         frame = self.body.frame(BASE)
+        if _clearly_sane(frame):
+            return
         values = np.concatenate([frame.com_position, frame.linear_velocity, frame.angular_velocity])
         position = float(np.max(np.abs(frame.com_position)))
         speed = float(np.linalg.norm(frame.linear_velocity))
@@ -369,3 +372,20 @@ class World:
         digest = hashlib.sha256(self.time_ns.to_bytes(8, "little", signed=True))
         digest.update(self.state().tobytes())
         return "sha256:" + digest.hexdigest()
+
+
+def _clearly_sane(frame: LinkFrame) -> bool:
+    """Whether the base is finite and within half of every divergence limit: a cheap test in
+    plain floats that decides almost every period, leaving the exact test to the rest (every
+    comparison with NaN is false, so NaN never passes)."""
+    x, y, z = frame.com_position.tolist()
+    vx, vy, vz = frame.linear_velocity.tolist()
+    wx, wy, wz = frame.angular_velocity.tolist()
+    half_position, half_speed, half_rate = MAX_POSITION_M / 2, MAX_SPEED_M_S / 2, MAX_RATE_RAD_S / 2
+    return (
+        abs(x) < half_position
+        and abs(y) < half_position
+        and abs(z) < half_position
+        and vx * vx + vy * vy + vz * vz < half_speed * half_speed
+        and wx * wx + wy * wy + wz * wz < half_rate * half_rate
+    )

@@ -1,0 +1,141 @@
+"""Fast encoders of the fixed-shape messages the loop records every period (IMU, twist, pose,
+spikes), giving exactly the bytes :func:`bibikit.record.encoding.encode` gives.
+
+A message of a known shape is a JSON template with its numbers filled in by ``%r``, which is
+``float.__repr__``, the shortest round-trip form ``json`` writes too. Only plain values take
+this path: a message whose fields are not exactly the declared types (an int or a numpy
+scalar where a float is declared, a replaced sub-message), or that holds NaN or infinity,
+goes through the generic encoder, which encodes or refuses it as it always did. Measured
+here: an IMU message in 5 µs instead of 16 µs (``to_dict`` and ``encode``), an empty
+spike message in 0.1 µs instead of 4 µs.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from collections.abc import Callable, Sequence
+from json.encoder import encode_basestring_ascii
+from operator import attrgetter, itemgetter
+from typing import Any, get_type_hints
+
+import numpy as np
+
+from bibikit.msgs import to_dict
+from bibikit.record.encoding import encode
+from bibikit.record.schemas import pose_in_frame, spikes_payload
+from bibikit.simtime import NS_PER_S
+
+
+def _tuple_getter(make: Callable[..., Any], keys: Sequence[Any]) -> Callable[[Any], tuple]:
+    """``attrgetter``/``itemgetter`` of ``keys`` that returns a tuple even for one key."""
+    if not keys:
+        return lambda _: ()
+    getter = make(*keys)
+    return getter if len(keys) > 1 else lambda value: (getter(value),)
+
+
+def _finite(values: tuple[float, ...]) -> bool:
+    """Whether every value is finite (a sum that overflows sends finite values to the slow
+    path, which encodes them just the same)."""
+    return math.isfinite(sum(values))
+
+
+class MessageTemplate:
+    """The JSON template of one message class whose leaves are floats and strings.
+
+    Args:
+        cls: a message dataclass (nested message fields allowed).
+    """
+
+    def __init__(self, cls: type) -> None:
+        nodes: list[tuple[str, type]] = []  # (attribute path, class) of every sub-message
+        leaves: list[tuple[str, type]] = []  # (attribute path, float or str) in JSON order
+        self._cls = cls
+        self._format = _object_format(cls, "", nodes, leaves)
+        self._nodes = _tuple_getter(attrgetter, [path for path, _ in nodes])
+        self._node_types = tuple(kind for _, kind in nodes)
+        self._leaves = _tuple_getter(attrgetter, [path for path, _ in leaves])
+        self._leaf_types = tuple(kind for _, kind in leaves)
+        self._strings = [i for i, kind in enumerate(self._leaf_types) if kind is str]
+        self._floats = _tuple_getter(
+            itemgetter, [i for i, kind in enumerate(self._leaf_types) if kind is float]
+        )
+
+    def encode(self, message: Any) -> bytes:
+        """The canonical JSON bytes of ``to_dict(message)``."""
+        if (
+            type(message) is self._cls
+            and tuple(map(type, self._nodes(message))) == self._node_types
+        ):
+            values = self._leaves(message)
+            if tuple(map(type, values)) == self._leaf_types and _finite(
+                self._floats(values)
+            ):
+                if self._strings:
+                    values = list(values)
+                    for i in self._strings:
+                        values[i] = encode_basestring_ascii(values[i])
+                return (self._format % tuple(values)).encode("ascii")
+        return encode(to_dict(message))
+
+
+def _object_format(
+    cls: type, prefix: str, nodes: list[tuple[str, type]], leaves: list[tuple[str, type]]
+) -> str:
+    """The ``%``-format of ``cls``'s JSON object; appends its sub-messages and leaves."""
+    parts = []
+    hints = get_type_hints(cls)
+    for field in dataclasses.fields(cls):
+        path, kind = prefix + field.name, hints[field.name]
+        if dataclasses.is_dataclass(kind):
+            nodes.append((path, kind))
+            value = _object_format(kind, path + ".", nodes, leaves)
+        elif kind in (float, str):
+            leaves.append((path, kind))
+            value = "%r" if kind is float else "%s"
+        else:
+            raise TypeError(f"{cls.__name__}.{field.name}: {kind} has no template")
+        parts.append(f"{encode_basestring_ascii(field.name)}:{value}")
+    return "{" + ",".join(parts) + "}"
+
+
+_POSE = (
+    '{"timestamp":{"sec":%r,"nsec":%r},"frame_id":%s,"pose":{"position":{"x":%r,"y":%r,"z":%r},'
+    '"orientation":{"x":%r,"y":%r,"z":%r,"w":%r}}}'
+)
+
+
+def encode_pose_in_frame(
+    log_time_ns: int, position: Sequence[float], orientation: Sequence[float],
+    frame_id: str = "world",
+) -> bytes:
+    """The bytes of ``encode(pose_in_frame(...))`` (same arguments)."""
+    position, orientation = tuple(map(float, position)), tuple(map(float, orientation))
+    if (
+        type(log_time_ns) is not int
+        or type(frame_id) is not str
+        or len(position) != 3
+        or len(orientation) != 4
+        or not _finite(position + orientation)
+    ):
+        return encode(pose_in_frame(log_time_ns, position, orientation, frame_id))
+    sec, nsec = divmod(log_time_ns, NS_PER_S)
+    text = _POSE % (sec, nsec, encode_basestring_ascii(frame_id), *position, *orientation)
+    return text.encode("ascii")
+
+
+_NO_SPIKES = encode({"neurons": [], "times_ms": []})
+
+
+def encode_spikes(neurons: np.ndarray, steps: np.ndarray, resolution_ms: float) -> bytes:
+    """The bytes of ``encode(spikes_payload(...))`` (same arguments); most periods of most
+    populations have no spikes, and those cost nothing."""
+    if not len(neurons) and not len(steps):
+        return _NO_SPIKES
+    payload = spikes_payload(neurons, steps, resolution_ms)
+    if np.asarray(neurons).dtype.kind not in "iu" or not _finite(tuple(payload["times_ms"])):
+        return encode(payload)
+    neurons_json = ",".join(map(repr, payload["neurons"]))
+    times_json = ",".join(map(repr, payload["times_ms"]))
+    return f'{{"neurons":[{neurons_json}],"times_ms":[{times_json}]}}'.encode("ascii")
