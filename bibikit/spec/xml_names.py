@@ -10,6 +10,21 @@ BK_NS = "https://bibikit.dev/ns/1"
 XSI_NS = "http://www.w3.org/2001/XMLSchema-instance"
 XSI_TYPE = f"{{{XSI_NS}}}type"
 
+# NRP robotPose / visualPose attribute → RobotPose field (camelCase robotId; the rest as is).
+POSE_ATTRS = {
+    "robotId": "robot_id",
+    "x": "x",
+    "y": "y",
+    "z": "z",
+    "roll": "roll",
+    "pitch": "pitch",
+    "yaw": "yaw",
+    "ux": "ux",
+    "uy": "uy",
+    "uz": "uz",
+    "theta": "theta",
+}
+
 # ExD element → Experiment field, in the NRP schema's order (the order files are written in).
 NRP_EXD = {
     "name": "name",

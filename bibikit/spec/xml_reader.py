@@ -26,6 +26,7 @@ from bibikit.spec.xml_names import (
     EXD_NS,
     NRP_BIBI,
     NRP_EXD,
+    POSE_ATTRS,
     XSI_NS,
     XSI_TYPE,
 )
@@ -221,19 +222,6 @@ def _line_of(data: bytes, needle: bytes) -> int:
 
 
 # ---------------------------------------------------------------------- ExD
-_POSE_ATTRS = {
-    "robotId": "robot_id",
-    "x": "x",
-    "y": "y",
-    "z": "z",
-    "roll": "roll",
-    "pitch": "pitch",
-    "yaw": "yaw",
-    "ux": "ux",
-    "uy": "uy",
-    "uz": "uz",
-    "theta": "theta",
-}
 _POINT_ATTRS = {"x": "x", "y": "y", "z": "z"}
 
 
@@ -289,7 +277,7 @@ def _read_exd(r: _Reader, root: etree._Element) -> dict[str, Any]:
             for child in el:
                 if _localname(child) == "visualPose":
                     r.where.add(path + ("visual_pose",), r.loc(child))
-                    got["visual_pose"] = r.attrs(child, path + ("visual_pose",), _POSE_ATTRS)
+                    got["visual_pose"] = r.attrs(child, path + ("visual_pose",), POSE_ATTRS)
                 else:
                     r.unknown_element(child, path, ["visualPose"])
             out[key] = got
@@ -354,7 +342,7 @@ def _read_environment(r: _Reader, el: etree._Element, path: PathKey) -> dict[str
         elif q.namespace == EXD_NS and q.localname == "robotPose":
             pose_path = path + ("robot_poses", len(poses))
             r.where.add(pose_path, r.loc(child))
-            poses.append(r.attrs(child, pose_path, _POSE_ATTRS))
+            poses.append(r.attrs(child, pose_path, POSE_ATTRS))
         else:
             r.unknown_element(child, path, ["robotPose", "bk:world"])
     if poses:

@@ -15,7 +15,7 @@ from pydantic import BaseModel
 
 from bibikit.spec import model as m
 from bibikit.spec.introspect import shape_of
-from bibikit.spec.xml_names import BIBI_NS, BK_NS, EXD_NS, XSI_NS, XSI_TYPE
+from bibikit.spec.xml_names import BIBI_NS, BK_NS, EXD_NS, POSE_ATTRS, XSI_NS, XSI_TYPE
 
 _PARSER = etree.XMLParser(resolve_entities=False, no_network=True, load_dtd=False)
 
@@ -93,19 +93,6 @@ def _attrs(el: etree._Element, node: BaseModel, mapping: dict[str, str]) -> None
             el.set(xml_name, fmt(value))
 
 
-_POSE = {
-    "robotId": "robot_id",
-    "x": "x",
-    "y": "y",
-    "z": "z",
-    "roll": "roll",
-    "pitch": "pitch",
-    "yaw": "yaw",
-    "ux": "ux",
-    "uy": "uy",
-    "uz": "uz",
-    "theta": "theta",
-}
 _NSMAP_EXD = {None: EXD_NS, "xsi": XSI_NS, "bk": BK_NS}
 _NSMAP_BIBI = {None: BIBI_NS, "xsi": XSI_NS, "bk": BK_NS}
 
@@ -131,14 +118,14 @@ def exd_document(e: m.Experiment, bibi_src: str | None) -> bytes:
         env = _nrp(root, EXD_NS, "environmentModel")
         _attrs(env, e.environment, {"src": "src", "model": "model"})
         for pose in e.environment.robot_poses:
-            _attrs(_nrp(env, EXD_NS, "robotPose"), pose, _POSE)
+            _attrs(_nrp(env, EXD_NS, "robotPose"), pose, POSE_ATTRS)
         if e.environment.world is not None:
             write_generic(env, "world", e.environment.world)
     if e.visual_model is not None:
         vis = _nrp(root, EXD_NS, "visualModel")
         _attrs(vis, e.visual_model, {"src": "src", "scale": "scale"})
         if e.visual_model.visual_pose is not None:
-            _attrs(_nrp(vis, EXD_NS, "visualPose"), e.visual_model.visual_pose, _POSE)
+            _attrs(_nrp(vis, EXD_NS, "visualPose"), e.visual_model.visual_pose, POSE_ATTRS)
     if e.skin_model is not None:
         _attrs(_nrp(root, EXD_NS, "skinModel"), e.skin_model, {"src": "src"})
     conf = e.bibi_conf
