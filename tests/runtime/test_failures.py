@@ -79,7 +79,8 @@ def test_an_interrupted_run_leaves_a_valid_recording(tmp_path):
     assert events(out)[-1]["data"]["status"] == "interrupted"
 
 
-def test_ctrl_c_exits_130_and_finishes_the_recording(tmp_path):
+@pytest.mark.parametrize("signal_name", ["SIGINT", "SIGTERM"])
+def test_ctrl_c_or_kill_exits_130_and_finishes_the_recording(tmp_path, signal_name):
     import signal
     import subprocess
     import sys
@@ -96,7 +97,7 @@ def test_ctrl_c_exits_130_and_finishes_the_recording(tmp_path):
     deadline = time.monotonic() + 60
     while not (out.exists() and out.stat().st_size > 100_000) and time.monotonic() < deadline:
         time.sleep(0.1)
-    process.send_signal(signal.SIGINT)
+    process.send_signal(getattr(signal, signal_name))
     _, stderr = process.communicate(timeout=60)
     assert process.returncode == 130, stderr
     assert "Traceback" not in stderr
