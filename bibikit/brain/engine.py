@@ -15,6 +15,7 @@ from typing import Any, ClassVar
 import numpy as np
 
 from bibikit.brain.plan import NetworkPlan
+from bibikit.errors import UserError
 
 
 @dataclass(frozen=True)
@@ -59,10 +60,12 @@ class Engine(ABC):
 
     @abstractmethod
     def advance(self, steps: int) -> None:
-        """Simulate ``steps`` steps of the resolution.
+        """Simulate ``steps`` (> 0) steps of the resolution.
 
-        ``steps`` must be a multiple of the network's smallest delay in steps
-        (:attr:`min_delay_steps`): spikes are exchanged at those boundaries, as in NEST."""
+        Any number of steps, as NEST's ``Simulate`` accepts: spikes are still exchanged only
+        at the boundaries of the network's min-delay slices (:attr:`min_delay_steps`, counted
+        from t = 0), so an advance that ends inside a slice leaves that slice's spikes to be
+        delivered by the advance that completes it."""
 
     @property
     @abstractmethod
@@ -91,3 +94,13 @@ class Engine(ABC):
 
     def close(self) -> None:  # noqa: B027  (optional hook: most engines hold nothing)
         """Release the simulator. Safe to call twice."""
+
+
+def check_steps(steps: int) -> None:
+    """Refuse an advance of no time: NEST's Simulate takes any positive multiple of the
+    resolution, partial min-delay slices included."""
+    if steps <= 0:
+        raise UserError(
+            f"cannot advance {steps} steps: an advance must be at least one step",
+            hint="use a positive control period",
+        )

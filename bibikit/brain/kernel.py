@@ -394,14 +394,15 @@ def run(
     out_stamp,
     out_mult,
 ):  # type: ignore[no-untyped-def]
-    """Advance the network ``steps`` steps from step ``n0`` (both multiples of the min delay
-    ``m``).
+    """Advance the network ``steps`` steps from step ``n0`` (any of them: the min-delay slices
+    of ``m`` steps are counted from step 0, so a call may start or end inside one, as NEST's
+    Simulate may).
 
-    ``out_*[:n_carry]`` hold the previous call's last-slice spikes (neuron, stamp,
-    multiplicity), still to be delivered; new spikes are appended. ``in_*`` are input spikes
-    sorted by stamp, the undelivered ones of the previous call first. Returns ``(n_out,
-    first_undelivered_spike, first_undelivered_input)``: the last slice's spikes are delivered
-    by the next call, as NEST delivers them at the start of the next slice."""
+    ``out_*[:n_carry]`` hold the previous call's spikes of its last slice, complete or not
+    (neuron, stamp, multiplicity), still to be delivered; new spikes are appended. ``in_*`` are
+    input spikes sorted by stamp, the undelivered ones of the previous call first. Returns
+    ``(n_out, first_undelivered_spike, first_undelivered_input)``: spikes are delivered at the
+    start of the slice after theirs, by whichever call simulates it, as NEST delivers them."""
     n = model.shape[0]
     ring = bex.shape[0]
     n_out = n_carry

@@ -15,7 +15,7 @@ from typing import Any
 
 import numpy as np
 
-from bibikit.brain.engine import Engine, SpikeBatch
+from bibikit.brain.engine import Engine, SpikeBatch, check_steps
 from bibikit.brain.layout import build_layout
 from bibikit.brain.plan import NetworkPlan
 from bibikit.errors import MissingDependency, UserError
@@ -227,12 +227,7 @@ class NestEngine(Engine):
         self._dc[name].set(amplitude=amps.tolist())
 
     def advance(self, steps: int) -> None:
-        m = self._layout.min_delay
-        if steps <= 0 or steps % m:
-            raise UserError(
-                f"cannot advance {steps} steps: periods must be a positive multiple of the "
-                f"smallest delay ({m} steps of {self._h} ms)"
-            )
+        check_steps(steps)
         self._nest.Simulate(steps * self._h)
         self._step += steps
         events = self._recorders.get("events")

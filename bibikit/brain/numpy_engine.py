@@ -14,7 +14,7 @@ from typing import Any
 import numpy as np
 
 from bibikit.brain import kernel as reference_kernel
-from bibikit.brain.engine import Engine, SpikeBatch
+from bibikit.brain.engine import Engine, SpikeBatch, check_steps
 from bibikit.brain.layout import PSC_ALPHA, PSC_EXP, STDP, build_layout
 from bibikit.brain.plan import NetworkPlan
 from bibikit.errors import UserError
@@ -138,11 +138,7 @@ class NumpyEngine(Engine):
 
     def advance(self, steps: int) -> None:
         lay = self._layout
-        if steps <= 0 or steps % lay.min_delay:
-            raise UserError(
-                f"cannot advance {steps} steps: periods must be a positive multiple of the "
-                f"smallest delay ({lay.min_delay} steps of {lay.resolution_ms} ms)"
-            )
+        check_steps(steps)
         in_src, in_stamp = self._input_events(steps)
         if self._carry_inputs[0].size:
             in_src = np.concatenate([self._carry_inputs[0], in_src])

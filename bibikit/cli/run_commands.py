@@ -69,17 +69,6 @@ def execute(
     return experiment.run(progress)
 
 
-def _interrupt_on_sigterm() -> None:
-    """Treat SIGTERM (a killed job, a CI timeout) as Ctrl-C, so the run ends as interrupted
-    with its recording finished, instead of dying mid-chunk."""
-    import signal
-
-    def interrupt(signum: int, frame: Any) -> None:
-        raise KeyboardInterrupt
-
-    signal.signal(signal.SIGTERM, interrupt)
-
-
 def _print_summary(summary: dict[str, Any], as_json: bool) -> None:
     if as_json:
         print(json.dumps(summary, sort_keys=True))
@@ -106,7 +95,6 @@ def run(
 ) -> None:
     """Run an experiment and record it to one MCAP file."""
     target = out or Path(f"{path.stem}.mcap")
-    _interrupt_on_sigterm()
     summary = execute(
         path,
         out=target,

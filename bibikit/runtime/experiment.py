@@ -26,6 +26,7 @@ from bibikit.brain import get_engine
 from bibikit.brain.plan import NetworkPlan
 from bibikit.errors import UserError
 from bibikit.record import Recorder, base_manifest
+from bibikit.runtime.interrupts import deferred_interrupts
 from bibikit.runtime.plan import RunPlan
 from bibikit.runtime.topics import TopicRecorder
 from bibikit.simtime import NS_PER_S, steps_per
@@ -176,10 +177,13 @@ class Experiment:
         """
         started = time.perf_counter()
         try:
-            while not self.done:
-                self.step()
-                if progress is not None:
-                    progress(self)
+            with deferred_interrupts() as interrupted:
+                while not self.done:
+                    self.step()
+                    if progress is not None:
+                        progress(self)
+                    if interrupted():
+                        raise KeyboardInterrupt
         except KeyboardInterrupt:
             self.close("interrupted")
             raise

@@ -41,44 +41,16 @@ class BrainChecks(Reporter):
                     "physics step",
                 )
             )
-        divides = True
         for _, step, what in steps:
             try:
                 steps_per(ms_to_ns(b.timestep), ms_to_ns(step))
             except ValueError:
-                divides = False
                 self.error(
                     period,
                     f"the control period {b.timestep:g} ms is not an integer multiple of the "
                     f"{what} {step:g} ms",
                     f"use a {what} that divides {b.timestep:g} ms",
                 )
-        if divides:
-            self.min_delay(b)
-
-    def min_delay(self, b: m.Bibi) -> None:
-        """The engines advance in whole slices of the network's smallest delay (as NEST
-        communicates spikes), so the control period must be a multiple of it."""
-        from bibikit.simtime import ms_to_ns
-
-        delays = [
-            (("bibi", "brain", "projections", i, "delay"), proj.delay)
-            for i, proj in enumerate(b.brain.projections if b.brain else [])
-            if isinstance(proj.delay, float) and proj.delay > 0
-        ]
-        if not delays:
-            return
-        path, smallest = min(delays, key=lambda item: item[1])
-        try:
-            if ms_to_ns(b.timestep) % ms_to_ns(smallest):
-                raise ValueError
-        except ValueError:
-            self.error(
-                path,
-                f"the control period {b.timestep:g} ms is not a multiple of the smallest "
-                f"synaptic delay {smallest:g} ms (the engines advance in whole min-delay slices)",
-                f"use a delay that divides {b.timestep:g} ms",
-            )
 
     def brain(self, b: m.Bibi) -> dict[str, int]:
         """Check the brain; return every population and view name with its size."""

@@ -107,15 +107,16 @@ def neuron_plan(model: str, weight: float, params: dict[str, float] | None = Non
     )
 
 
-def plastic_plan(n_pre: int = 10) -> NetworkPlan:
+def plastic_plan(n_pre: int = 10, min_delay: float = 1.0, deliver_interval: int = 1) -> NetworkPlan:
     """Parrot inputs onto one iaf_psc_alpha neuron through stdp_synapse and through
     stdp_dopamine_synapse (a second neuron), with a dopamine parrot and a volume transmitter;
-    weights and delays differ per synapse so that windows and clipping are exercised."""
+    weights and delays (``min_delay`` and ``min_delay`` + 0.5 ms) differ per synapse so that
+    windows and clipping are exercised. Inputs and the transmitter have ``min_delay``."""
     idx = np.arange(n_pre)
     rng = stream(3, "test.plastic")
     w_stdp = rng.uniform(20.0, 60.0, n_pre)
     w_da = rng.uniform(20.0, 60.0, n_pre)
-    delays = np.where(idx % 2 == 0, 1.0, 1.5)
+    delays = np.where(idx % 2 == 0, min_delay, min_delay + 0.5)
     motor = {"I_e": 300.0}
     return NetworkPlan(
         0.1,
@@ -158,10 +159,10 @@ def plastic_plan(n_pre: int = 10) -> NetworkPlan:
                 "vt",
             ),
         ),
-        (VolumeTransmitterPlan("vt", "dopamine", delay=1.0),),
+        (VolumeTransmitterPlan("vt", "dopamine", min_delay, deliver_interval),),
         (
-            one_to_one_input("pre", "pre", n_pre, 1.0),
-            one_to_one_input("dopamine", "dopamine", 1, 1.0),
+            one_to_one_input("pre", "pre", n_pre, 1.0, min_delay),
+            one_to_one_input("dopamine", "dopamine", 1, 1.0, min_delay),
         ),
     )
 

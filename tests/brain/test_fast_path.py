@@ -37,7 +37,10 @@ def _mixed_plan():
     )
 
 
-def test_numba_path_equals_numpy_path_exactly():
+@pytest.mark.parametrize(
+    ("periods", "steps"), [(40, 200), (80, 73)], ids=["whole-slices", "partial-slices"]
+)
+def test_numba_path_equals_numpy_path_exactly(periods, steps):
     plan = _mixed_plan()
     rates = {
         "pre": [30.0 + 10 * i for i in range(6)],
@@ -46,8 +49,8 @@ def test_numba_path_equals_numpy_path_exactly():
         "in_exp": [400.0, 300.0, 500.0, 250.0],
     }
     currents = {"dc_cond": np.array([60.0, 25.0]), "dc_exp": np.array([60.0, 25.0])}
-    slow = run("numpy", plan, 40, 200, rates, currents, fast=False)
-    fast = run("numpy", plan, 40, 200, rates, currents, fast=True)
+    slow = run("numpy", plan, periods, steps, rates, currents, fast=False)
+    fast = run("numpy", plan, periods, steps, rates, currents, fast=True)
     assert sum(a.shape[1] for a in slow.spikes["pre"]) > 100
     for pop in slow.spikes:
         np.testing.assert_array_equal(slow.spike_array(pop), fast.spike_array(pop))

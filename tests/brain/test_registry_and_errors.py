@@ -88,7 +88,7 @@ def test_dopamine_synapse_without_transmitter_is_a_user_error():
         NumpyEngine(plan)
 
 
-def test_advance_must_be_a_multiple_of_the_min_delay():
+def test_advance_takes_any_positive_number_of_steps():
     plan = NetworkPlan(
         0.1,
         (PopulationPlan("a", "parrot_neuron", 1),),
@@ -96,8 +96,13 @@ def test_advance_must_be_a_multiple_of_the_min_delay():
     )
     brain = NumpyEngine(plan)
     assert brain.min_delay_steps == 10
-    with pytest.raises(UserError, match="multiple of the smallest delay"):
-        brain.advance(15)
+    brain.set_spike_trains("in", [np.array([3])])
+    brain.advance(15)  # the parrot repeats the spike 1 ms later, inside the partial slice
+    assert brain.spikes()["a"].step.tolist() == [13]
+    for steps in (0, -10):
+        with pytest.raises(UserError, match="at least one step"):
+            brain.advance(steps)
+    assert brain.step == 15
 
 
 def test_input_spikes_outside_the_next_advance_are_rejected():

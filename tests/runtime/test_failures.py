@@ -103,3 +103,18 @@ def test_ctrl_c_or_kill_exits_130_and_finishes_the_recording(tmp_path, signal_na
     assert "Traceback" not in stderr
     assert verify(out).ok
     assert events(out)[-1]["data"]["status"] == "interrupted"
+
+
+def test_signals_are_held_until_the_loop_checks_and_a_second_one_stops_at_once():
+    import os
+    import signal
+
+    from bibikit.runtime.interrupts import deferred_interrupts
+
+    with deferred_interrupts() as interrupted:
+        assert not interrupted()
+        os.kill(os.getpid(), signal.SIGTERM)
+        assert interrupted()
+        with pytest.raises(KeyboardInterrupt):
+            os.kill(os.getpid(), signal.SIGINT)
+    assert signal.getsignal(signal.SIGTERM) == signal.SIG_DFL

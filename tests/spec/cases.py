@@ -80,19 +80,6 @@ CASES: dict[str, tuple[dict[str, str], str]] = {
         },
         "s.yaml",
     ),
-    "delay_not_dividing": (
-        {
-            "s.yaml": """
-            bibi:
-              brain:
-                populations:
-                  - {name: a, model: iaf_psc_alpha, size: 2}
-                projections:
-                  - {name: p, source: a, target: a, delay: 1.5}
-            """
-        },
-        "s.yaml",
-    ),
     "slice_out_of_range": (
         {
             "s.yaml": """

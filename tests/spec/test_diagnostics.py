@@ -42,11 +42,6 @@ EXPECTED: dict[str, list[str]] = {
         "the physics step 3 ms (at bibi.timestep)\n  hint: use a physics step that "
         "divides 20 ms",
     ],
-    "delay_not_dividing": [
-        "{d}/s.yaml:6:41: error: the control period 20 ms is not a multiple of the smallest "
-        "synaptic delay 1.5 ms (the engines advance in whole min-delay slices) (at "
-        "bibi.brain.projections[0].delay)\n  hint: use a delay that divides 20 ms",
-    ],
     "slice_out_of_range": [
         "{d}/s.yaml:6:19: error: slice a[2:9] is out of range for 'a' (4 neurons) (at "
         "bibi.brain.projections[0].source)\n  hint: bounds must be in [0, 4]",
