@@ -9,7 +9,7 @@ from typing import TYPE_CHECKING
 
 from bibikit.spec import model as m
 from bibikit.spec.diagnostics import Diagnostic, Location, did_you_mean, make
-from bibikit.spec.files import EscapesRoot, ReadFailure, read_capped, resolve_ref
+from bibikit.spec.files import EscapesRoot, ReadFailure, Resolved, read_capped, resolve_ref
 from bibikit.spec.sourcemap import PathKey, dotted
 
 if TYPE_CHECKING:
@@ -54,6 +54,18 @@ class Reporter:
             else:
                 seen[name] = path
 
+    def inside(self, path: PathKey, ref: str, what: str) -> Resolved | None:
+        """``ref`` resolved in the spec folder, or None after an error if it escapes it."""
+        try:
+            return resolve_ref(self.ctx.root, self.ctx.root, ref)
+        except EscapesRoot as escape:
+            self.error(
+                path,
+                f"{what} reference escapes the spec folder: {escape}",
+                "keep every file of a spec inside the folder of its .exc/.yaml",
+            )
+            return None
+
     def file(
         self, path: PathKey, ref: str, what: str, required: bool, collect: bool = True
     ) -> Path | None:
@@ -61,14 +73,8 @@ class Reporter:
         if ref.startswith("storage:"):
             self.warn(path, f"{what} '{ref}' is in the NRP storage, which bibikit does not have")
             return None
-        try:
-            resolved = resolve_ref(self.ctx.root, self.ctx.root, ref)
-        except EscapesRoot as escape:
-            self.error(
-                path,
-                f"{what} reference escapes the spec folder: {escape}",
-                "keep every file of a spec inside the folder of its .exc/.yaml",
-            )
+        resolved = self.inside(path, ref, what)
+        if resolved is None:
             return None
         if not resolved.path.is_file():
             if required:
@@ -99,14 +105,8 @@ class Reporter:
                 hint,
             )
             return
-        try:
-            resolved = resolve_ref(self.ctx.root, self.ctx.root, ref)
-        except EscapesRoot as escape:
-            self.error(
-                path,
-                f"{what} reference escapes the spec folder: {escape}",
-                "keep every file of a spec inside the folder of its .exc/.yaml",
-            )
+        resolved = self.inside(path, ref, what)
+        if resolved is None:
             return
         absent = (
             ""
