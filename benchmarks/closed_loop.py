@@ -24,7 +24,7 @@ from bibikit.runtime import Experiment, compile_spec
 from bibikit.spec import load
 from bibikit.world import World
 
-SPEC = Path(__file__).resolve().parents[1] / "specs" / "self_balancing" / "self_balancing.exc"
+SPEC = Path(__file__).resolve().parents[1] / "specs" / "self_balancing_gain" / "self_balancing_gain.exc"
 
 
 def timed_run(plan, engine: str, out: Path) -> float:

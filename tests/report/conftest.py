@@ -10,7 +10,7 @@ from bibikit.cli.run_commands import execute
 
 SPECS = Path(__file__).resolve().parents[2] / "specs"
 PID_SPEC = SPECS / "pid_balancer" / "pid_balancer.yaml"
-BALANCING_SPEC = SPECS / "self_balancing" / "self_balancing_declarative.yaml"
+BALANCING_SPEC = SPECS / "self_balancing_gain" / "self_balancing_gain_declarative.yaml"
 # A push strong enough to topple the PD baseline, every second from 0.5 s.
 TOPPLING_PUSHES = (
     "experiment.events.pushes.0.at=0.5",

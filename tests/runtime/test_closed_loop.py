@@ -15,8 +15,8 @@ from bibikit.record import read_attachments, read_manifest, read_messages, verif
 from bibikit.runtime.replay import replay
 from tests.runtime.helpers import SPECS, run_spec
 
-SELF_BALANCING = SPECS / "self_balancing" / "self_balancing.exc"
-DECLARATIVE = SPECS / "self_balancing" / "self_balancing_declarative.yaml"
+SELF_BALANCING = SPECS / "self_balancing_gain" / "self_balancing_gain.exc"
+DECLARATIVE = SPECS / "self_balancing_gain" / "self_balancing_gain_declarative.yaml"
 PID = SPECS / "pid_balancer" / "pid_balancer.yaml"
 
 
@@ -62,7 +62,7 @@ def test_recording_is_complete_and_valid(tmp_path):
     assert {tf["file"] for tf in manifest["transfer_functions"]} == {
         "encode_error.py", "dopamine.py", "drive.py"}
     attachments = read_attachments(out)
-    assert {"self_balancing.exc", "self_balancing.bibi", "drive.py",
+    assert {"self_balancing_gain.exc", "self_balancing_gain.bibi", "drive.py",
             "robot/balancer.urdf"} <= set(attachments)
     assert attachments["drive.py"] == (SELF_BALANCING.parent / "drive.py").read_bytes()
     end = topic_values(out, "/experiment/events")[-1][1]

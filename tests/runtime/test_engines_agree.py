@@ -15,7 +15,7 @@ from tests.runtime.helpers import SPECS, run_spec
 pytest.importorskip("nest", reason="NEST is not installed (pip install 'bibikit[nest]')")
 pytestmark = pytest.mark.nest
 
-SPEC = SPECS / "self_balancing" / "self_balancing_declarative.yaml"
+SPEC = SPECS / "self_balancing_gain" / "self_balancing_gain_declarative.yaml"
 SPIKE_READOUT = (
     "bibi.transfer_functions.5.readout=spikes",
     "experiment.environment.robot_poses.0.pitch=0.1",
@@ -56,7 +56,7 @@ def test_spike_readout_runs_agree_for_10_s(tmp_path):
 def test_the_shipped_experiment_records_the_same_digest_on_both_engines(tmp_path):
     digests = []
     for engine in ("numpy", "nest"):
-        summary = run_spec(SPECS / "self_balancing" / "self_balancing.exc",
+        summary = run_spec(SPECS / "self_balancing_gain" / "self_balancing_gain.exc",
                            tmp_path / f"{engine}.mcap", duration=10.0, engine=engine)
         digests.append(summary["digest"])
     if digests[0] != digests[1]:

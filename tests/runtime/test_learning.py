@@ -13,7 +13,7 @@ import numpy as np
 from bibikit.record import read_messages
 from tests.runtime.helpers import SPECS, run_spec
 
-FOLDER = SPECS / "self_balancing"
+FOLDER = SPECS / "self_balancing_gain"
 
 
 def weight_history(path, projection: str) -> np.ndarray:
@@ -33,7 +33,7 @@ def spike_counts(path, population: str, size: int) -> np.ndarray:
 
 def test_dopamine_above_baseline_strengthens_the_active_synapses(tmp_path):
     out = tmp_path / "learn.mcap"
-    run_spec(FOLDER / "self_balancing.yaml", out, duration=4.0)
+    run_spec(FOLDER / "self_balancing_gain.yaml", out, duration=4.0)
     history = weight_history(out, "main_plastic")
     change = history[-1] - history[0]
     assert change.sum() > 1.0
@@ -45,7 +45,7 @@ def test_dopamine_above_baseline_strengthens_the_active_synapses(tmp_path):
 def test_dopamine_below_baseline_weakens_them(tmp_path):
     out = tmp_path / "punish.mcap"
     # a dopamine baseline b of 0.7 (700 Hz) is above every rate TF2 can set (600 Hz at most)
-    run_spec(FOLDER / "self_balancing.yaml", out, duration=4.0, overrides=(
+    run_spec(FOLDER / "self_balancing_gain.yaml", out, duration=4.0, overrides=(
         "bibi.brain.projections.0.synapse.params.b=0.7",
         "bibi.brain.projections.1.synapse.params.b=0.7",
     ))
@@ -57,7 +57,7 @@ def test_dopamine_below_baseline_weakens_them(tmp_path):
 
 def test_the_frozen_control_keeps_its_weights(tmp_path):
     out = tmp_path / "frozen.mcap"
-    summary = run_spec(FOLDER / "self_balancing_frozen.yaml", out, duration=4.0)
+    summary = run_spec(FOLDER / "self_balancing_gain_frozen.yaml", out, duration=4.0)
     for projection in ("main_plastic", "mult_plastic"):
         history = weight_history(out, projection)
         assert len(history) == 40
@@ -67,7 +67,7 @@ def test_the_frozen_control_keeps_its_weights(tmp_path):
 
 def test_saved_weights_balance_a_fresh_pushed_run_from_the_first_second(tmp_path):
     out = tmp_path / "trained.mcap"
-    summary = run_spec(FOLDER / "self_balancing_trained.yaml", out, duration=20.0, seed=11)
+    summary = run_spec(FOLDER / "self_balancing_gain_trained.yaml", out, duration=20.0, seed=11)
     assert summary["events"].get("push_start") == 2
     assert summary["events"].get("fall", 0) == 0
     saved = json.loads((FOLDER / "trained_weights.json").read_text())
@@ -77,7 +77,7 @@ def test_saved_weights_balance_a_fresh_pushed_run_from_the_first_second(tmp_path
 def test_the_saved_weights_are_what_the_command_exports(tmp_path):
     """bibikit weights writes the last recorded weights of every projection."""
     out = tmp_path / "short.mcap"
-    run_spec(FOLDER / "self_balancing.yaml", out, duration=1.0)
+    run_spec(FOLDER / "self_balancing_gain.yaml", out, duration=1.0)
     exported = tmp_path / "weights.json"
     done = subprocess.run(
         [sys.executable, "-m", "bibikit", "weights", str(out), "--out", str(exported)],

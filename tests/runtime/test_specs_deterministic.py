@@ -28,7 +28,7 @@ def test_two_runs_give_the_same_digest(entry, tmp_path):
 def test_the_xml_and_yaml_spellings_are_one_experiment():
     from bibikit.spec import load
 
-    xml = load(SPECS / "self_balancing" / "self_balancing.exc").model
-    yaml = load(SPECS / "self_balancing" / "self_balancing.yaml").model
+    xml = load(SPECS / "self_balancing_gain" / "self_balancing_gain.exc").model
+    yaml = load(SPECS / "self_balancing_gain" / "self_balancing_gain.yaml").model
     assert xml.bibi == yaml.bibi
     assert xml.experiment.model_copy(update={"bibi_conf": None}) == yaml.experiment

@@ -1,11 +1,14 @@
-# The control for the seed experiment: self_balancing.yaml with plasticity off (A_plus and
-# A_minus 0, so the eligibility trace stays 0 and the initial weights never change). It keeps
-# falling; the learning run does not.
+# Control: self_balancing_gain.yaml with plasticity off (A_plus = A_minus = 0, so the
+# eligibility trace stays 0 and the initial weights never change). The frozen-weights scan
+# multiplies the initial weights by k (docs/self_balancing.md):
+#   bibikit sweep self_balancing_gain_frozen.yaml --seeds 0-9 --jobs 1 \
+#     --set "bibi.brain.projections.0.weight={uniform: {low: 16, high: 40}}" \
+#     --set "bibi.brain.projections.1.weight={uniform: {low: 10, high: 50}}"   # k = 2
 experiment:
-  name: Self-balancing robot, plasticity off (control)
+  name: Self-balancing robot, learning a gain, plasticity off (control)
   description: >-
-    The control for the learning experiment: the same robot and 28-neuron network with
-    plasticity off, so the initial random weights never change. It keeps falling.
+    The control for self_balancing_gain.yaml: the same robot and 28-neuron network with
+    plasticity off, so the initial random weights never change.
   timeout: 300
   seed: 1
   environment:

@@ -1,12 +1,12 @@
 # Beyond the paper: weights learned in training, loaded into a fresh run with plasticity off,
 # started tilted by 0.1 rad and pushed (2 N for 0.1 s at the top mass) every 10 s, as the PD
 # baseline is. It balances from the first second. trained_weights.json was made by training
-# self_balancing.exc (seed 1, 300 s) with the same pushes from 60 s on, then saving the weights:
-#   bibikit run self_balancing.exc --out train.mcap --set "experiment.events.pushes=[{at: 60.0,
+# self_balancing_gain.exc (seed 1, 300 s) with the same pushes from 60 s on, then saving the weights:
+#   bibikit run self_balancing_gain.exc --out train.mcap --set "experiment.events.pushes=[{at: 60.0,
 #     duration: 0.1, force: [2.0, 0.0, 0.0], link: top_mass, repeat: 10.0}]"
 #   bibikit weights train.mcap --out trained_weights.json
 experiment:
-  name: Self-balancing robot, trained weights, pushed
+  name: Self-balancing robot, learning a gain, trained weights, pushed
   description: >-
     The learning experiment's network with weights saved from a training run and plasticity
     off, started tilted and pushed every 10 s: it balances from the first second.

@@ -1,14 +1,10 @@
-# The seed experiment (docs/self_balancing.md): a two-wheeled robot learns to balance with a
-# 28-neuron network, Gaussian-tuned sensory populations feeding motor neurons through
-# dopamine-modulated STDP. Declarative transfer functions only; the same experiment with NRP
-# Python transfer functions is self_balancing.exc.
+# Control: self_balancing_gain.yaml with its dopamine rule replaced by a constant rate, the
+# rule's mean over a run (constant_dopamine.py says how it was measured). Plasticity is on.
 experiment:
-  name: Self-balancing robot (declarative transfer functions)
+  name: Self-balancing robot, learning a gain, constant dopamine (control)
   description: >-
-    A two-wheeled robot with a mass mounted high on its body learns to balance: the IMU pitch
-    error is encoded by Gaussian-tuned Poisson sensory neurons (18 main, 6 multiplier) feeding
-    one motor neuron each through dopamine-modulated STDP; dopamine rises when the error does
-    not shrink fast enough. A fall resets the robot; the weights persist.
+    The control for self_balancing_gain.yaml: the same robot, network and plasticity, with the
+    dopamine neurons firing at the real rule's mean rate whatever the robot does.
   timeout: 300
   seed: 1
   environment:
@@ -76,26 +72,9 @@ bibi:
                        right_joint: right_wheel_joint, wheel_radius: 0.04,
                        wheel_separation: 0.18, max_torque: 0.1}
   transfer_functions:
-    - kind: signal
-      name: error
-      terms:
-        - {topic: /robot/imu_data, field: pitch, gain: 1.0}
-        - {topic: /robot/imu_data, field: angular_velocity.y, gain: 0.08}
-        - {topic: /robot/cmd_vel, field: linear.x, gain: 0.015}
-        - {topic: /robot/pose, field: position.x, gain: 0.01}
-    - {kind: gaussian_encoder, name: encode_main, signal: error, population: sensory_main,
-       width: 1.0, peak_rate: 400.0, peak_full_at: 0.35, device: {weight: 1.0, delay: 1.0}}
-    - {kind: gaussian_encoder, name: encode_mult, signal: error, population: sensory_mult,
-       width: 0.8, peak_rate: 400.0, peak_full_at: 0.35, device: {weight: 1.0, delay: 1.0}}
-    - {kind: dopamine_rule, name: dopamine_main, signal: error, population: dopamine_main,
-       baseline: 100.0, gain: 10000.0, decay: 0.867, max: 600.0,
-       device: {weight: 1.0, delay: 1.0}}
-    - {kind: dopamine_rule, name: dopamine_mult, signal: error, population: dopamine_mult,
-       baseline: 100.0, gain: 1500.0, offset: 0.1, max: 600.0,
-       device: {weight: 1.0, delay: 1.0}}
-    - {kind: twist_decoder, name: drive, population: motor_main, readout: voltage_and_spikes,
-       multiplier: {population: motor_mult, gain: 0.5}, sign_signal: error, gain: 1.0,
-       mode: acceleration, limit: 1.5, topic: /robot/cmd_vel}
+    - {kind: python, src: encode_error.py, priority: 2}
+    - {kind: python, src: constant_dopamine.py, priority: 1}
+    - {kind: python, src: drive.py, priority: 0}
   recording:
     voltages: [motor_main, motor_mult]
     weights: [main_plastic, mult_plastic]
