@@ -1,7 +1,9 @@
 """Build a report folder (PNG figures and ``index.html``) from one recording or a sweep.
 
-``bibikit report`` calls :func:`build_report` for one file and :func:`build_sweep_report` for
-several (or a folder of them); both read each recording once.
+``bibikit report`` calls :func:`build_report` for one file, :func:`build_grid_report` for a
+sweep's folder (its ``results.csv`` says which recording is which point) and
+:func:`build_sweep_report` for several recordings (or a folder of them); each reads every
+recording once.
 """
 
 from __future__ import annotations
@@ -11,12 +13,15 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+
 from bibikit.errors import UserError
-from bibikit.record import read_manifest, read_messages
+from bibikit.record import read_manifest
 from bibikit.report import html
-from bibikit.report.metrics import EARLY_S, LATE_S, Metrics, metrics_of
-from bibikit.report.series import RunSeries, series_from_records
-from bibikit.report.tables import COLUMNS, criterion_text, metric_cells
+from bibikit.report.metrics import Condition, Metrics, evaluate, success_conditions
+from bibikit.report.series import RunSeries, load_series
+from bibikit.report.sweep_table import RESULTS_FILE, ResultsTable, read_results
+from bibikit.report.tables import columns, criterion_text, metric_cells
 
 
 @dataclass(frozen=True)
@@ -26,7 +31,7 @@ class Report:
     Args:
         index: the HTML page.
         figures: every PNG written, in page order.
-        metrics: recording path → its learning metrics.
+        metrics: recording path → its metrics.
     """
 
     index: Path
@@ -63,26 +68,22 @@ def _seed_key(manifest: dict[str, Any]) -> int:
 
 
 def _load(path: Path) -> tuple[dict[str, Any], RunSeries]:
-    manifest = read_manifest(path)
-    series = series_from_records(read_messages(path), name=str(manifest.get("experiment", "")))
-    return manifest, series
+    return read_manifest(path), load_series(path)
 
 
-def build_report(
-    recording: Path, out: Path, *, early_s: float = EARLY_S, late_s: float = LATE_S
-) -> Report:
-    """Write the figures and ``index.html`` of one run into ``out`` (created if needed).
+def build_report(recording: Path, out: Path) -> Report:
+    """Write the figures and ``index.html`` of one run into ``out`` (created if needed),
+    judging the run by the success criterion its experiment states.
 
     Args:
         recording: an MCAP file written by ``bibikit run``.
         out: the report folder.
-        early_s: early window of the metrics (s from the start).
-        late_s: late window of the metrics (s before the end).
     """
     from bibikit.report import figures
 
     manifest, series = _load(recording)
-    metrics = metrics_of(series, early_s=early_s, late_s=late_s)
+    conditions = success_conditions(manifest)
+    metrics = evaluate(series, conditions)
     out.mkdir(parents=True, exist_ok=True)
     drawn: list[tuple[Path, str]] = []
     if series.imu_times_s.size:
@@ -102,12 +103,12 @@ def build_report(
         ("engine", _engine_name(manifest)),
         ("simulated time", f"{metrics.duration_s:.2f} s"),
         ("total falls", str(metrics.total_falls)),
-        ("learning criterion", criterion_text(early_s, late_s)),
+        ("success criterion", criterion_text(conditions)),
     ]
     page = html.page(
         series.name or recording.stem,
         facts,
-        [html.table(COLUMNS, [metric_cells(metrics)])],
+        [html.table(columns(conditions), [metric_cells(metrics)])],
         [(path.name, caption) for path, caption in drawn],
     )
     index = out / "index.html"
@@ -115,40 +116,151 @@ def build_report(
     return Report(index, tuple(path for path, _ in drawn), {str(recording): metrics})
 
 
-def build_sweep_report(
-    recordings: Sequence[Path], out: Path, *, early_s: float = EARLY_S, late_s: float = LATE_S
-) -> Report:
-    """Write the learning curves of several runs (a sweep) on one plot, and their metrics
-    table, into ``out``. Runs are ordered by seed, then file name."""
+def build_sweep_report(recordings: Sequence[Path], out: Path) -> Report:
+    """Write the learning curves of several runs (a sweep, or an experiment beside its
+    controls) on one plot, and their metrics table, into ``out``. Runs are ordered by seed,
+    then file name, and all are judged by the success criterion of the first one (so controls
+    are judged by their experiment's criterion)."""
     from bibikit.report import figures
 
     loaded = [(path, *_load(path)) for path in recordings]
     loaded.sort(key=lambda item: (_seed_key(item[1]), item[0].name))
     out.mkdir(parents=True, exist_ok=True)
-    metrics = {str(path): metrics_of(series, early_s=early_s, late_s=late_s)
-               for path, _, series in loaded}
+    conditions = success_conditions(loaded[0][1]) if loaded else []
+    metrics = {str(path): evaluate(series, conditions) for path, _, series in loaded}
     curve = figures.sweep_falls(
         [(f"seed {manifest.get('seed', '?')}", series) for _, manifest, series in loaded],
         out / "sweep_falls.png",
     )
     rows = [
-        (str(manifest.get("seed", "")), path.name, *metric_cells(metrics[str(path)]),
-         str(metrics[str(path)].total_falls))
+        (str(manifest.get("seed", "")), path.name, *metric_cells(metrics[str(path)]))
         for path, manifest, _ in loaded
     ]
-    learned = sum(m.learned for m in metrics.values())
+    passed = sum(bool(m.success) for m in metrics.values())
     names = sorted({series.name for _, _, series in loaded if series.name})
     title = (names[0] if len(names) == 1 else "Sweep") + f": {len(loaded)} runs"
     facts = [
-        ("learning criterion", criterion_text(early_s, late_s)),
-        ("runs meeting it", f"{learned} of {len(loaded)}"),
+        ("success criterion", criterion_text(conditions)),
+        ("runs meeting it", f"{passed} of {len(loaded)}"),
     ]
     page = html.page(
         title,
         facts,
-        [html.table(("seed", "recording", *COLUMNS, "total falls"), rows)],
+        [html.table(("seed", "recording", *columns(conditions)), rows)],
         [(curve.name, "Cumulative falls over time of every seed")],
     )
     index = out / "index.html"
     index.write_text(page, encoding="utf-8")
     return Report(index, (curve,), metrics)
+
+
+def sweep_table_of(paths: Sequence[Path]) -> Path | None:
+    """The ``results.csv`` of a sweep when ``paths`` is one folder holding one, else None."""
+    if len(paths) == 1 and (paths[0] / RESULTS_FILE).is_file():
+        return paths[0] / RESULTS_FILE
+    return None
+
+
+def _label(keys: Sequence[str], values: Sequence[str]) -> str:
+    """``leaf=value, ...``: a grid key by its last part unless another key shares it."""
+    leaves = [key.rsplit(".", 1)[-1] for key in keys]
+    names = [leaf if leaves.count(leaf) == 1 else key for leaf, key in zip(leaves, keys,
+                                                                         strict=True)]
+    return ", ".join(f"{name}={value}" for name, value in zip(names, values, strict=True))
+
+
+def _file_part(key: str) -> str:
+    return "".join(c if c.isalnum() or c in "._-" else "_" for c in key)
+
+
+def _grid_figures(table: ResultsTable, series: dict[str, RunSeries],
+                  metrics: dict[str, Metrics], out: Path) -> list[tuple[Path, str]]:
+    """The learning curves (per grid value, or per seed without a grid) and one figure of
+    falls against each grid key; ``series`` and ``metrics`` by recording name."""
+    from bibikit.report import figures
+
+    keys = table.grid_keys
+    done = [row for row in table.rows if row["recording"] in series]
+    if not keys:
+        return [(figures.sweep_falls([(f"seed {row['seed']}", series[row["recording"]])
+                                      for row in done], out / "sweep_falls.png"),
+                 "Cumulative falls over time of every seed")]
+    groups: dict[tuple[str, ...], list[RunSeries]] = {}
+    for row in done:
+        groups.setdefault(tuple(row[key] for key in keys), []).append(series[row["recording"]])
+    drawn = [(figures.grid_falls([(_label(keys, values), runs) for values, runs in
+                                  groups.items()], out / "sweep_falls.png"),
+              "Cumulative falls over time: every seed (thin) and the mean per grid value (thick)")]
+    for index, key in enumerate(keys):
+        others = [k for k in keys if k != key]
+        runs = [(row[key], _label(others, [row[k] for k in others]),
+                 metrics[row["recording"]].total_falls, metrics[row["recording"]].success)
+                for row in done]
+        drawn.append((figures.falls_vs_parameter(
+            key, list(dict.fromkeys(row[key] for row in table.rows)), runs,
+            out / f"falls_vs_{index}_{_file_part(key)}.png"),
+            f"Total falls per run against {key}, and the share meeting the criterion"))
+    return drawn
+
+
+def _grid_tables(table: ResultsTable, metrics: dict[str, Metrics],
+                 conditions: Sequence[Condition]) -> list[str]:
+    """A table per grid value (with a grid) and one per point, failed points with their
+    error; ``metrics`` by recording name."""
+    keys = table.grid_keys
+    empty = ["-"] * len(columns(conditions))
+    tables = [html.table(("seed", *keys, "status", *columns(conditions), "recording", "error"), [
+        (row["seed"], *(row[key] for key in keys), row["status"],
+         *(metric_cells(metrics[row["recording"]]) if row["recording"] in metrics else empty),
+         row["recording"], row.get("error", "")) for row in table.rows])]
+    if keys:
+        groups: dict[tuple[str, ...], list[dict[str, str]]] = {}
+        for row in table.rows:
+            groups.setdefault(tuple(row[key] for key in keys), []).append(row)
+        summary = []
+        for values, rows in groups.items():
+            judged = [metrics[row["recording"]] for row in rows if row["recording"] in metrics]
+            mean_falls = f"{np.mean([m.total_falls for m in judged]):.2f}" if judged else "-"
+            summary.append((*values, str(len(rows)), str(len(judged)),
+                            str(sum(bool(m.success) for m in judged)), mean_falls))
+        tables.insert(0, html.table((*keys, "points", "completed", "meeting the criterion",
+                                     "mean total falls"), summary))
+    return tables
+
+
+def build_grid_report(results: Path, out: Path) -> Report:
+    """Write the report of a sweep from its ``results.csv``: learning curves per grid value,
+    falls against each grid key, a table per grid value and one per point (failed points
+    with their error). Every run is judged by the success criterion the first completed
+    point's recording states (the experiment's)."""
+    table = read_results(results)
+    loaded: dict[str, tuple[dict[str, Any], RunSeries]] = {}
+    for row in table.rows:
+        if row["status"] == "completed":
+            path = results.parent / row["recording"]
+            if not path.is_file():
+                raise UserError(f"{results}: the recording {row['recording']} of a completed "
+                                "point is missing", hint="run the sweep again to remake it")
+            loaded[row["recording"]] = _load(path)
+    if not loaded:
+        raise UserError(f"{results}: no point of the sweep has completed")
+    conditions = success_conditions(next(iter(loaded.values()))[0])
+    series = {name: run for name, (_, run) in loaded.items()}
+    metrics = {name: evaluate(run, conditions) for name, run in series.items()}
+    out.mkdir(parents=True, exist_ok=True)
+    drawn = _grid_figures(table, series, metrics, out)
+    failed = sum(row["status"] == "failed" for row in table.rows)
+    facts = [
+        ("success criterion", criterion_text(conditions)),
+        ("points", f"{len(table.rows)}: {len(loaded)} completed, {failed} failed"),
+        ("points meeting it", f"{sum(bool(m.success) for m in metrics.values())} of "
+                              f"{len(loaded)} completed"),
+    ]
+    names = sorted({run.name for run in series.values() if run.name})
+    title = (names[0] if len(names) == 1 else "Sweep") + f": {len(table.rows)} points"
+    page = html.page(title, facts, _grid_tables(table, metrics, conditions),
+                     [(path.name, caption) for path, caption in drawn])
+    index_path = out / "index.html"
+    index_path.write_text(page, encoding="utf-8")
+    return Report(index_path, tuple(path for path, _ in drawn),
+                  {str(results.parent / name): m for name, m in metrics.items()})

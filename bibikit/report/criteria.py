@@ -24,7 +24,7 @@ from pathlib import Path
 import numpy as np
 
 from bibikit.record import read_manifest
-from bibikit.report.metrics import Metrics, metrics_of
+from bibikit.report.metrics import metric_value
 from bibikit.report.series import RunSeries, load_series
 
 EARLY_S = 20.0
@@ -32,6 +32,35 @@ LATE_S = 60.0
 MIN_EARLY_FALLS = 2
 BASELINE_FACTOR = 2.0
 CONTROL_RMS_RAD = math.radians(3.0)
+
+
+@dataclass(frozen=True)
+class Window:
+    """A run on the criteria's windows.
+
+    Args:
+        falls_early: falls in the first :data:`EARLY_S` seconds.
+        falls_late: falls in the last :data:`LATE_S` seconds.
+        pitch_rms_late: pitch RMS over the last :data:`LATE_S` seconds (rad).
+        last_fall_s: time of the last fall (s), None without falls.
+    """
+
+    falls_early: int
+    falls_late: int
+    pitch_rms_late: float
+    last_fall_s: float | None
+
+
+def windows_of(series: RunSeries) -> Window:
+    """The criteria's numbers of one run."""
+    end = series.duration_s
+    falls = series.fall_times_s
+    return Window(
+        falls_early=int(metric_value(series, "falls", 0.0, EARLY_S)),
+        falls_late=int(metric_value(series, "falls", end - LATE_S, math.inf)),
+        pitch_rms_late=metric_value(series, "pitch_rms", end - LATE_S, math.inf),
+        last_fall_s=float(falls.max()) if falls.size else None,
+    )
 
 
 @dataclass(frozen=True)
@@ -46,7 +75,7 @@ class SeedRow:
     """
 
     seed: int
-    metrics: Metrics
+    metrics: Window
     motor_hz: tuple[float, ...]
     max_weight_fraction: float | None
 
@@ -70,28 +99,28 @@ def weight_fraction(series: RunSeries, bounds: dict[str, float]) -> float | None
     return max(fractions) if fractions else None
 
 
-def sweep_rows(folder: Path, *, motor: str | None = None, bounds: dict[str, float] | None = None,
-               early_s: float = EARLY_S, late_s: float = LATE_S) -> list[SeedRow]:
+def sweep_rows(folder: Path, *, motor: str | None = None,
+               bounds: dict[str, float] | None = None) -> list[SeedRow]:
     """One row per recording of a sweep folder, sorted by seed."""
     rows = []
     for path in sorted(folder.glob("*.mcap")):
         series = load_series(path)
         rows.append(SeedRow(
             seed=int(read_manifest(path)["seed"]),
-            metrics=metrics_of(series, early_s=early_s, late_s=late_s),
-            motor_hz=motor_rates(series, motor, late_s),
+            metrics=windows_of(series),
+            motor_hz=motor_rates(series, motor, LATE_S),
             max_weight_fraction=weight_fraction(series, bounds or {}),
         ))
     return sorted(rows, key=lambda row: row.seed)
 
 
-def experiment_passes(metrics: Metrics, baseline_rms: float) -> bool:
+def experiment_passes(metrics: Window, baseline_rms: float) -> bool:
     """Learned on this seed: fell early, not late, and stood within 2x the PD's pitch RMS."""
     return (metrics.falls_early >= MIN_EARLY_FALLS and metrics.falls_late == 0
             and metrics.pitch_rms_late <= BASELINE_FACTOR * baseline_rms)
 
 
-def control_fails(metrics: Metrics) -> bool:
+def control_fails(metrics: Window) -> bool:
     """The control does not balance: it still falls late, or wobbles by 3 degrees or more."""
     return metrics.falls_late > 0 or metrics.pitch_rms_late >= CONTROL_RMS_RAD
 
@@ -114,8 +143,8 @@ def _table(rows: list[SeedRow], verdict: str, judge: object) -> list[str]:
 
 def _row_dict(row: SeedRow) -> dict[str, object]:
     values = asdict(row)
-    values["metrics"] = row.metrics.to_dict()
-    values["metrics"].pop("learned", None)
+    if math.isnan(row.metrics.pitch_rms_late):
+        values["metrics"]["pitch_rms_late"] = None
     return values
 
 

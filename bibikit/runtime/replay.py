@@ -3,32 +3,26 @@
 from __future__ import annotations
 
 import tempfile
-from pathlib import Path, PurePosixPath
+from pathlib import Path
 from typing import Any
 
 from bibikit.errors import UserError
 from bibikit.record import read_attachments, read_manifest, verify
+from bibikit.runtime.spec_bundle import SpecBundle
 from bibikit.simtime import NS_PER_S
-
-
-def _unpack(attachments: dict[str, bytes], folder: Path) -> None:
-    """Write the spec files into ``folder``, refusing names that would land outside it."""
-    for name, data in attachments.items():
-        relative = PurePosixPath(name)
-        if relative.is_absolute() or ".." in relative.parts:
-            raise UserError(f"attachment {name!r} would be written outside the replay folder")
-        target = folder.joinpath(*relative.parts)
-        target.parent.mkdir(parents=True, exist_ok=True)
-        target.write_bytes(data)
 
 
 def replay(recording: Path) -> dict[str, Any]:
     """Run the experiment stored in ``recording`` again, in a temporary folder.
 
+    The run uses the recorded engine and its threads (NEST's results may depend on the
+    number of threads, so a replay must use the recorded one).
+
     Returns:
-        ``{"match": bool, "recorded": digest, "replayed": digest}``.
+        ``{"match": bool, "recorded": digest, "replayed": digest, "engine": {"name": ...,
+        "threads": ...}}``, the engine as the replayed run's own manifest records it.
     """
-    from bibikit.runtime import Experiment, compile_spec
+    from bibikit.runtime.experiment import Experiment
     from bibikit.spec import load
 
     checked = verify(recording)
@@ -42,24 +36,22 @@ def replay(recording: Path) -> dict[str, Any]:
         raise UserError(f"{recording}: the manifest does not name the spec file it ran")
     engine = manifest["engine"]
     with tempfile.TemporaryDirectory(prefix="bibikit-replay-") as tmp:
-        folder = Path(tmp) / "spec"
-        _unpack(read_attachments(recording), folder)
-        spec = load(folder / entry, overrides=manifest.get("overrides", []))
-        plan = compile_spec(
+        bundle = SpecBundle.from_attachments(entry, read_attachments(recording))
+        spec = load(bundle.unpack(Path(tmp) / "spec"), overrides=manifest.get("overrides", []))
+        with Experiment(
             spec,
             seed=manifest["seed"],
-            duration_s=manifest["duration_ns"] / NS_PER_S,
-            entry=folder / entry,
-        )
-        experiment = Experiment(
-            plan,
-            out=Path(tmp) / "replay.mcap",
             engine=engine["name"],
+            out=Path(tmp) / "replay.mcap",
+            duration=checked.end_ns / NS_PER_S,
             threads=int(engine.get("threads", 1)),
-        )
-        summary = experiment.run()
+        ) as experiment:
+            summary = experiment.run()
+        replayed_engine = read_manifest(summary.recording)["engine"]
     return {
-        "match": summary["digest"] == checked.recorded_digest,
+        "match": summary.digest == checked.recorded_digest,
         "recorded": checked.recorded_digest,
-        "replayed": summary["digest"],
+        "replayed": summary.digest,
+        "engine": {"name": replayed_engine["name"],
+                   "threads": int(replayed_engine.get("threads", 1))},
     }

@@ -24,6 +24,11 @@ experiment:
       - {robot_id: robot, x: 0, y: 0, z: 0.04}
   events:
     fall: {robot_id: robot, angle: pitch, threshold: 0.5, reset: true, reset_tilt: 0.08}
+  success:                # issue 11's criterion (docs/self_balancing.md), per seed
+    conditions:
+      - {metric: falls, first: 20, min: 2}           # it starts untrained
+      - {metric: falls, last: 60, max: 0}            # it ends balancing
+      - {metric: pitch_rms, last: 60, max: 0.00475}  # within 2x the PD baseline (0.136 deg)
 bibi:
   timestep: 20
   brain:
@@ -70,10 +75,10 @@ bibi:
   bodies:
     - robot_id: robot
       robot:
-        model: robot/balancer.urdf
+        model: bibikit_balancer
         base_link: chassis
         sensors:
-          imu: {link: chassis, topic: /robot/imu_data,
+          imu: {link: chassis, topic: /robot/imu,
                 noise: {orientation: 0.002, angular_velocity: 0.02}}
           base_pose: {topic: /robot/pose}
         actuators:

@@ -19,6 +19,11 @@ experiment:
       - {robot_id: robot, x: 0, y: 0, z: 0.04}
   events:
     fall: {robot_id: robot, angle: pitch, threshold: 0.5, reset: true, reset_tilt: 0.08}
+  success:                # issue 11's criterion (docs/self_balancing.md), per seed
+    conditions:
+      - {metric: falls, first: 20, min: 2}           # it starts untrained
+      - {metric: falls, last: 60, max: 0}            # it ends balancing
+      - {metric: pitch_rms, last: 60, max: 0.00475}  # within 2x the PD baseline (0.136 deg)
 bibi:
   timestep: 20
   brain:
@@ -65,10 +70,10 @@ bibi:
   bodies:
     - robot_id: robot
       robot:
-        model: robot/balancer.urdf
+        model: bibikit_balancer
         base_link: chassis
         sensors:
-          imu: {link: chassis, topic: /robot/imu_data,
+          imu: {link: chassis, topic: /robot/imu,
                 noise: {orientation: 0.002, angular_velocity: 0.02}}
           base_pose: {topic: /robot/pose}
         actuators:
@@ -79,8 +84,8 @@ bibi:
     - kind: signal
       name: error
       terms:
-        - {topic: /robot/imu_data, field: pitch, gain: 1.0}
-        - {topic: /robot/imu_data, field: angular_velocity.y, gain: 0.08}
+        - {topic: /robot/imu, field: pitch, gain: 1.0}
+        - {topic: /robot/imu, field: angular_velocity.y, gain: 0.08}
         - {topic: /robot/cmd_vel, field: linear.x, gain: 0.015}
         - {topic: /robot/pose, field: position.x, gain: 0.01}
     - {kind: gaussian_encoder, name: encode_main, signal: error, population: sensory_main,

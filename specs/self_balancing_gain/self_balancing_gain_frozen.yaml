@@ -19,6 +19,10 @@ experiment:
       - {robot_id: robot, x: 0, y: 0, z: 0.04}
   events:
     fall: {robot_id: robot, angle: pitch, threshold: 0.5, reset: true, reset_tilt: 0.08}
+  success:                # here: the control balances (then the experiment's claim fails)
+    conditions:
+      - {metric: falls, last: 60, max: 0}
+      - {metric: pitch_rms, last: 60, max: 0.0524}   # 3 degrees
 bibi:
   timestep: 20
   brain:
@@ -65,10 +69,10 @@ bibi:
   bodies:
     - robot_id: robot
       robot:
-        model: robot/balancer.urdf
+        model: bibikit_balancer
         base_link: chassis
         sensors:
-          imu: {link: chassis, topic: /robot/imu_data,
+          imu: {link: chassis, topic: /robot/imu,
                 noise: {orientation: 0.002, angular_velocity: 0.02}}
           base_pose: {topic: /robot/pose}
         actuators:

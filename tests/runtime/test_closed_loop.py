@@ -13,6 +13,7 @@ import pytest
 
 from bibikit.record import read_attachments, read_manifest, read_messages, verify
 from bibikit.runtime.replay import replay
+from bibikit.spec.library import robot_folder
 from tests.runtime.helpers import SPECS, run_spec
 
 SELF_BALANCING = SPECS / "self_balancing_gain" / "self_balancing_gain.exc"
@@ -27,8 +28,8 @@ def topic_values(path: Path, topic: str) -> list[tuple[int, dict]]:
 def test_pid_baseline_stays_up_through_pushes(tmp_path):
     out = tmp_path / "pid.mcap"
     summary = run_spec(PID, out, duration=60.0)
-    assert summary["events"].get("fall", 0) == 0
-    assert summary["events"]["push_start"] >= 5
+    assert summary.events.get("fall", 0) == 0
+    assert summary.events["push_start"] >= 5
     pitch = np.array([m["pitch"] for _, m in topic_values(out, "/robot/imu")])
     assert len(pitch) == 3000
     assert math.sqrt(np.mean(pitch**2)) < 0.05
@@ -38,8 +39,8 @@ def test_two_runs_same_digest_other_seed_other_digest(tmp_path):
     first = run_spec(SELF_BALANCING, tmp_path / "a.mcap", duration=2.0)
     second = run_spec(SELF_BALANCING, tmp_path / "b.mcap", duration=2.0)
     other = run_spec(SELF_BALANCING, tmp_path / "c.mcap", duration=2.0, seed=7)
-    assert first["digest"] == second["digest"]
-    assert other["digest"] != first["digest"]
+    assert first.digest == second.digest
+    assert other.digest != first.digest
     assert (tmp_path / "a.mcap").read_bytes() == (tmp_path / "b.mcap").read_bytes()
 
 
@@ -48,7 +49,7 @@ def test_recording_is_complete_and_valid(tmp_path):
     summary = run_spec(SELF_BALANCING, out, duration=1.0)
     checked = verify(out)
     assert checked.ok, checked.problems
-    assert checked.recorded_digest == summary["digest"]
+    assert checked.recorded_digest == summary.digest
     topics = {topic for topic, _, _ in read_messages(out)}
     for population in ("sensory_main", "motor_main", "dopamine_main", "sensory_mult",
                        "motor_mult", "dopamine_mult"):
@@ -57,14 +58,16 @@ def test_recording_is_complete_and_valid(tmp_path):
             "/brain/main_plastic/weights", "/brain/motor_main/voltage"} <= topics
     assert len(topic_values(out, "/robot/imu")) == 50
     manifest = read_manifest(out)
-    assert manifest["seed"] == summary["seed"]
+    assert manifest["seed"] == summary.seed
     assert manifest["engine"]["name"] == "numpy"
     assert {tf["file"] for tf in manifest["transfer_functions"]} == {
         "encode_error.py", "dopamine.py", "drive.py"}
     attachments = read_attachments(out)
     assert {"self_balancing_gain.exc", "self_balancing_gain.bibi", "drive.py",
-            "robot/balancer.urdf"} <= set(attachments)
+            "bibikit.robots/bibikit_balancer/balancer.urdf"} <= set(attachments)
     assert attachments["drive.py"] == (SELF_BALANCING.parent / "drive.py").read_bytes()
+    assert attachments["bibikit.robots/bibikit_balancer/balancer.urdf"] == (
+        robot_folder("bibikit_balancer") / "balancer.urdf").read_bytes()
     end = topic_values(out, "/experiment/events")[-1][1]
     assert end["kind"] == "end" and end["data"]["status"] == "completed"
 
@@ -101,6 +104,7 @@ def test_cli_run_prints_the_summary(tmp_path):
     assert summary["digest"].startswith("sha256:")
     assert summary["sim_time_s"] == pytest.approx(0.5)
     assert summary["recording"] == str(out)
+    assert set(summary) >= {"engine", "status", "wall_s", "rtf", "events"}
     assert read_manifest(out)["overrides"] == ["experiment.seed=3"]
 
 
@@ -161,7 +165,7 @@ def test_a_spec_without_a_body_runs_the_brain_alone(tmp_path):
     spec.write_text(BRAIN_ONLY)
     out = tmp_path / "brain.mcap"
     summary = run_spec(spec, out, duration=1.0)
-    assert summary["sim_time_s"] == pytest.approx(1.0)
+    assert summary.sim_time_s == pytest.approx(1.0)
     topics = {topic for topic, _, _ in read_messages(out)}
     assert not any(topic.startswith("/robot/") for topic in topics)
     driven = sum(len(m["neurons"]) for _, m in topic_values(out, "/brain/driven/spikes"))
@@ -169,3 +173,16 @@ def test_a_spec_without_a_body_runs_the_brain_alone(tmp_path):
     # 400 pA into the NEST-default iaf_psc_alpha fires regularly; 2 nA synapses relay it
     assert driven > 3 * 10 and silent > 0
     assert len(topic_values(out, "/brain/silent/voltage")) == 50
+
+
+def test_replay_refuses_a_recording_made_with_another_library_robot(tmp_path):
+    out = tmp_path / "run.mcap"
+    run_spec(SPECS / "pid_balancer" / "pid_balancer.yaml", out, duration=0.2)
+    edited = tmp_path / "other_robot.mcap"
+    name = "bibikit.robots/bibikit_balancer/balancer.urdf"
+    urdf = (robot_folder("bibikit_balancer") / "balancer.urdf").read_bytes()
+    rewrite_with_attachment(out, edited, name, urdf.replace(b"<robot", b"<!-- v2 --><robot", 1))
+    done = subprocess.run([sys.executable, "-m", "bibikit", "replay", str(edited)],
+                          capture_output=True, text=True, check=False)
+    assert done.returncode == 1 and "Traceback" not in done.stderr
+    assert "library robot file bibikit_balancer/balancer.urdf" in done.stderr

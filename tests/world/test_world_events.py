@@ -5,9 +5,9 @@ from __future__ import annotations
 import pybullet as p
 import pytest
 
+from bibikit.baselines.reference_robot import balancer_model, balancer_plan
 from bibikit.world.events import PushSchedule
 from bibikit.world.plan import ArenaPlan, FallPlan, PosePlan, PushPlan, RobotPlan
-from bibikit.world.reference import balancer_model, balancer_plan
 from bibikit.world.world import World
 from tests.world.helpers import PERIOD_NS
 
@@ -31,7 +31,7 @@ def test_uncontrolled_tilt_falls_and_resets_to_the_spawn_pose(world):
     assert reset.data == {"cause": "fall", "tilt": 0.0, "axis": "pitch"}
     # an unstable pendulum with l_eff ≈ 0.165 m: from 0.1 rad to 0.5 rad takes a few 0.1 s
     assert 0.2 < fall.time_ns / 1e9 < 1.0
-    imu = world.sensor_messages()["/robot/imu_data"]
+    imu = world.sensor_messages()["/robot/imu"]
     assert imu.pitch == 0.0 and imu.angular_velocity.y == 0.0
     pose = world.sensor_messages()["/robot/pose"]
     assert (pose.position.x, pose.position.y, pose.position.z) == pytest.approx(
