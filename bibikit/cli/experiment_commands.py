@@ -131,7 +131,8 @@ def sweep(
 @app.command()
 def report(
     paths: list[Path] = typer.Argument(
-        ..., help="A recording, or several / a folder of them (a sweep)."
+        ..., help="A recording, several, a sweep's folder, or several folders (an "
+        "experiment's sweep first, then its controls)."
     ),
     out: Path | None = typer.Option(
         None, help="Report folder (default: <recording stem>_report, or <folder>/report)."
@@ -151,6 +152,11 @@ def report(
     if results is not None:
         written = build_grid_report(results, out or paths[0] / "report")
         print(written.index)
+        return
+    if len(paths) > 1 and all(path.is_dir() for path in paths):
+        from bibikit.report.compare import build_comparison_report
+
+        print(build_comparison_report(paths, out or paths[0] / "compare"))
         return
     recordings = collect_recordings(paths)
     if len(paths) == 1 and paths[0].is_file():

@@ -22,6 +22,9 @@ from bibikit.report.metrics import Condition, Metrics, evaluate, success_conditi
 from bibikit.report.series import RunSeries, load_series
 from bibikit.report.sweep_table import RESULTS_FILE, ResultsTable, read_results
 from bibikit.report.tables import columns, criterion_text, metric_cells
+from bibikit.report.tuning import curves_of_recording
+
+MOTOR = "motor"  # populations whose name holds this get a firing-rate figure
 
 
 @dataclass(frozen=True)
@@ -89,9 +92,18 @@ def build_report(recording: Path, out: Path) -> Report:
     if series.imu_times_s.size:
         drawn.append((figures.orientation(series, out / "orientation.png"),
                       "Orientation (roll, pitch, yaw) over the run; dashed lines mark falls"))
+    curves = curves_of_recording(recording)
+    if curves:
+        drawn.append((figures.tuning_curves(curves, out / "tuning.png"),
+                      "Tuning curves of the Gaussian encoders, from the spec the run used "
+                      "(the paper's Fig. 1)"))
     if series.spikes:
         drawn.append((figures.spike_rasters(series, out / "spikes.png"),
                       "Spike rasters at the start and at the end of the run"))
+    motors = [name for name in series.spikes if MOTOR in name]
+    if motors:
+        drawn.append((figures.firing_rates(series, motors, out / "motor_rates.png"),
+                      "Firing rate of every motor neuron over the run; dashed lines mark falls"))
     if series.weights:
         drawn.append((figures.weights(series, out / "weights.png"),
                       "Weight of every recorded synapse over the run"))

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from matplotlib.figure import Figure
@@ -19,9 +19,13 @@ from matplotlib.ticker import MaxNLocator
 
 from bibikit.report.series import RunSeries
 
+if TYPE_CHECKING:
+    from bibikit.report.tuning import TuningCurves
+
 DPI = 100
 RASTER_WINDOW_S = 2.0
 FALL_BIN_S = 10.0
+RATE_BIN_S = 1.0
 
 
 def _save(figure: Figure, path: Path) -> Path:
@@ -144,9 +148,10 @@ def _mean_cumulative(runs: Sequence[RunSeries], times_s: np.ndarray) -> np.ndarr
     return np.mean(counts, axis=0)
 
 
-def grid_falls(groups: Sequence[tuple[str, Sequence[RunSeries]]], path: Path) -> Path:
-    """Learning curves per grid value: every seed's cumulative falls (thin) and their mean
-    (thick), one colour per grid value (label → the seeds' series)."""
+def grid_falls(groups: Sequence[tuple[str, Sequence[RunSeries]]], path: Path,
+               title: str = "Falls over time by grid value: each seed, and the mean") -> Path:
+    """Learning curves per group (grid value, or sweep): every seed's cumulative falls (thin)
+    and their mean (thick), one colour per group (label → the seeds' series)."""
     figure = Figure(figsize=(10, 4.5))
     ax = figure.subplots()
     end = max((s.duration_s for _, runs in groups for s in runs), default=0.0)
@@ -160,7 +165,7 @@ def grid_falls(groups: Sequence[tuple[str, Sequence[RunSeries]]], path: Path) ->
                 linewidth=2.0, label=f"{label} (mean of {len(runs)})")
     ax.set_xlabel("simulated time (s)")
     ax.set_ylabel("cumulative falls")
-    ax.set_title("Falls over time by grid value: each seed, and the mean")
+    ax.set_title(title)
     if groups:
         ax.legend(loc="upper left", fontsize="small")
     return _save(figure, path)
@@ -212,4 +217,40 @@ def falls_vs_parameter(key: str, values: Sequence[str],
     success_ax.set_xlabel(key)
     if not numeric:
         success_ax.set_xticks(positions, values)
+    return _save(figure, path)
+
+
+def tuning_curves(curves: Sequence[TuningCurves], path: Path) -> Path:
+    """Each Gaussian encoder's rate per neuron over its signal (the seed paper's Fig. 1)."""
+    figure = Figure(figsize=(10, 3.2 * len(curves)))
+    axes = figure.subplots(len(curves), 1, squeeze=False)
+    for ax, curve in zip(axes[:, 0], curves, strict=True):
+        for index, rates in enumerate(curve.rates):
+            ax.plot(curve.values, rates, linewidth=1.0, label=str(index))
+        ax.set_title(f"{curve.encoder}: {curve.population}, {len(curve.rates)} neurons")
+        ax.set_xlabel(curve.signal)
+        ax.set_ylabel("rate (Hz)")
+        ax.set_xlim(curve.values[0], curve.values[-1])
+    return _save(figure, path)
+
+
+def firing_rates(series: RunSeries, populations: Sequence[str], path: Path,
+                 bin_s: float = RATE_BIN_S) -> Path:
+    """The firing rate of every neuron of ``populations`` over the run, in ``bin_s`` bins:
+    whether the motor neurons still fire once the robot balances (the paper's Figs. 7-8)."""
+    figure = Figure(figsize=(10, 3.0 * len(populations)))
+    axes = figure.subplots(len(populations), 1, squeeze=False)
+    edges = np.arange(0.0, series.duration_s + bin_s, bin_s)
+    for ax, name in zip(axes[:, 0], populations, strict=True):
+        train = series.spikes[name]
+        size = int(train.neurons.max()) + 1 if train.neurons.size else 1
+        for neuron in range(size):
+            counts, _ = np.histogram(train.times_s[train.neurons == neuron], bins=edges)
+            ax.plot(edges[:-1], counts / bin_s, linewidth=0.8, label=f"{name}[{neuron}]")
+        _mark_falls(ax, series.fall_times_s)
+        ax.set_title(f"{name}: firing rate per {bin_s:g} s")
+        ax.set_ylabel("rate (Hz)")
+        ax.set_xlabel("simulated time (s)")
+        ax.set_xlim(0, max(series.duration_s, 1e-9))
+        ax.legend(loc="upper right", fontsize="small")
     return _save(figure, path)

@@ -36,7 +36,8 @@ def _image_sources(page: str) -> list[str]:
 def test_report_of_one_run(balancing: Path, tmp_path: Path) -> None:
     report = build_report(balancing, tmp_path / "report")
     names = {path.name for path in report.figures}
-    assert names == {"orientation.png", "spikes.png", "weights.png", "falls.png"}
+    assert names == {"orientation.png", "tuning.png", "spikes.png", "motor_rates.png",
+                     "weights.png", "falls.png"}
     for path in report.figures:
         _assert_real_image(path)
     page = report.index.read_text()
