@@ -25,10 +25,12 @@ def test_two_runs_give_the_same_digest(entry, tmp_path):
     assert first.sim_time_s == pytest.approx(1.0)
 
 
-def test_the_xml_and_yaml_spellings_are_one_experiment():
+@pytest.mark.parametrize("folder, stem", [("self_balancing", "self_balancing"),
+                                          ("self_balancing_gain", "self_balancing_gain")])
+def test_the_xml_and_yaml_spellings_are_one_experiment(folder, stem):
     from bibikit.spec import load
 
-    xml = load(SPECS / "self_balancing_gain" / "self_balancing_gain.exc").model
-    yaml = load(SPECS / "self_balancing_gain" / "self_balancing_gain.yaml").model
+    xml = load(SPECS / folder / f"{stem}.exc").model
+    yaml = load(SPECS / folder / f"{stem}.yaml").model
     assert xml.bibi == yaml.bibi
     assert xml.experiment.model_copy(update={"bibi_conf": None}) == yaml.experiment
