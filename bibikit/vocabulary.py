@@ -32,6 +32,12 @@ UNSUPPORTED_MODES: dict[Mode, str] = {
 }
 """What each mode bibikit does not run would need."""
 
+TF_KIND_DECORATORS = ("Robot2Neuron", "Neuron2Robot", "NeuronMonitor")
+"""The NRP decorators that make a Python function a transfer function of a kind."""
+TF_MAP_DECORATORS = ("MapSpikeSource", "MapSpikeSink", "MapRobotSubscriber", "MapRobotPublisher",
+                     "MapVariable", "MapCSVRecorder")
+"""The NRP decorators that map a transfer function's parameter."""
+
 # -- topics ---------------------------------------------------------------------------------
 IMU_TOPIC = "/robot/imu"
 """Default topic of an IMU sensor (the spec may name another; it is recorded under its own)."""
@@ -40,8 +46,26 @@ BASE_POSE_TOPIC = "/robot/pose"
 """Default topic of the base-pose sensor, and the recorded ground-truth pose of the robot."""
 CMD_VEL_TOPIC = "/robot/cmd_vel"
 """Default topic of a differential drive's Twist command."""
+CAMERA_TOPIC = "/robot/camera"
+"""Default topic of a camera's sensor_msgs/Image (an NRP Husky's is /husky/husky/camera)."""
+MODEL_STATES_TOPIC = "/gazebo/model_states"
+"""Where the NRP's Gazebo published every model's pose (gazebo_msgs/ModelStates)."""
 EVENTS_TOPIC = "/experiment/events"
 """Falls, resets, pushes, state-machine transitions and how the run ended."""
+TF_TOPIC = "/tf"
+"""Every link's frame in the world, each period (foxglove.FrameTransforms)."""
+SCENE_TOPIC = "/scene"
+"""The shapes of the robot's links and of the world's static objects, once at t = 0
+(foxglove.SceneUpdate)."""
+
+RECORDING_FORMAT = 2
+"""The recording format bibikit writes (the manifest's ``recording_format``; 0.1 wrote none,
+format 1: all JSON, the pose as JSON, an empty spike message every period, no /tf or /scene)."""
+
+RECORDING_LEVELS = ("full", "summary", "events")
+"""How much a run records: ``full`` everything; ``summary`` the robot's sensors, commands and
+pose and the events (what success criteria and reports need, for sweeps); ``events`` the
+events only."""
 
 
 def spikes_topic(population: str) -> str:
@@ -52,6 +76,11 @@ def spikes_topic(population: str) -> str:
 def voltage_topic(population: str) -> str:
     """The recorded membrane potentials of one population."""
     return f"/brain/{population}/voltage"
+
+
+def calibration_topic(camera_topic: str) -> str:
+    """The recorded calibration (foxglove.CameraCalibration) beside a camera's frames."""
+    return f"{camera_topic}/calibration"
 
 
 def weights_topic(projection: str) -> str:
@@ -66,10 +95,65 @@ is not ROS's schema and is not named as if it were."""
 LEGACY_IMU_SCHEMAS = (IMU_SCHEMA, "sensor_msgs/msg/Imu")
 """Schema names IMU readings were recorded under (0.1.0 used the second)."""
 TWIST_SCHEMA = "geometry_msgs/msg/Twist"
+RAW_IMAGE_SCHEMA = "foxglove.RawImage"
+"""A camera frame, in Foxglove's published schema so its Image panel shows it."""
 
 LIBRARY_ATTACHMENTS = "bibikit.robots/"
 """Prefix of a recording's attachments that hold the library robots its spec used (they are
 bibikit's files, not the spec's)."""
+WORLD_ATTACHMENTS = "bibikit.worlds/"
+"""Prefix of a recording's attachments that hold the library worlds its spec used."""
+LIBRARY_PREFIXES = (LIBRARY_ATTACHMENTS, WORLD_ATTACHMENTS)
+"""Every prefix of a library file's attachment name."""
+
+# -- event kinds -----------------------------------------------------------------------------
+TRANSITION_EVENT = "transition"
+"""A state machine moved from one state to the next (machine, state, outcome, next)."""
+MACHINE_END_EVENT = "state_machine_end"
+"""A state machine reached one of its own outcomes (machine, outcome)."""
+MATERIAL_EVENT = "material"
+"""A visual of the world changed material (model, visual, material)."""
+
+# -- state machines ----------------------------------------------------------------------
+NRP_STATES = ("WaitToClockState", "ClockDelayState", "RobotPoseMonitorState",
+              "SetMaterialColorServiceState", "ClientLogState")
+"""The NRP states (``hbp_nrp_excontrol.nrp_states``) bibikit's state library has."""
+SMACH_NAMES = ("State", "StateMachine", "CBState", "cb_interface", "UserData", "Remapper",
+               "StateMachineError", "InvalidStateError", "InvalidTransitionError",
+               "InvalidUserCodeError")
+"""What bibikit's ``smach`` has (no ``Concurrence``, no ``smach_ros`` states)."""
+MACHINE_STDLIB = ("math", "itertools", "functools", "collections")
+"""Standard-library modules a state machine may import as they are (``random`` is seeded)."""
+MACHINE_MODULES = ("smach", "smach_ros", "hbp_nrp_excontrol", "hbp_nrp_excontrol.nrp_states",
+                   "hbp_nrp_excontrol.logs", "geometry_msgs", "geometry_msgs.msg", "std_msgs",
+                   "std_msgs.msg", "sensor_msgs", "sensor_msgs.msg", "random", *MACHINE_STDLIB)
+"""Every module a state machine may import (``smach_ros`` only for its name: none of its
+states is in the library)."""
+
+# -- Gazebo materials ---------------------------------------------------------------------
+GAZEBO_MATERIALS: dict[str, tuple[float, float, float, float]] = {
+    "Gazebo/Black": (0.0, 0.0, 0.0, 1.0),
+    "Gazebo/Blue": (0.0, 0.0, 1.0, 1.0),
+    "Gazebo/BlueGlow": (0.0, 0.0, 1.0, 1.0),
+    "Gazebo/DarkGrey": (0.175, 0.175, 0.175, 1.0),
+    "Gazebo/Green": (0.0, 1.0, 0.0, 1.0),
+    "Gazebo/GreenGlow": (0.0, 1.0, 0.0, 1.0),
+    "Gazebo/Grey": (0.7, 0.7, 0.7, 1.0),
+    "Gazebo/Orange": (1.0, 0.5, 0.05, 1.0),
+    "Gazebo/Purple": (1.0, 0.0, 1.0, 1.0),
+    "Gazebo/Red": (1.0, 0.0, 0.0, 1.0),
+    "Gazebo/RedGlow": (1.0, 0.0, 0.0, 1.0),
+    "Gazebo/Turquoise": (0.0, 1.0, 1.0, 1.0),
+    "Gazebo/White": (1.0, 1.0, 1.0, 1.0),
+    "Gazebo/WhiteGlow": (1.0, 1.0, 1.0, 1.0),
+    "Gazebo/Wood": (0.6, 0.45, 0.3, 1.0),
+    "Gazebo/Yellow": (1.0, 1.0, 0.0, 1.0),
+    "Gazebo/YellowGlow": (1.0, 1.0, 0.0, 1.0),
+}
+"""Gazebo's stock material names (its ``gazebo.material``) as the RGBA colour bibikit renders
+each with: close to Gazebo's diffuse colours, not taken from that file, and flat (textured
+materials such as Wood become one colour). The glowing ones are as saturated as their plain
+twins, so a RedGlow screen is pure red to a camera and to the NRP's red detector."""
 
 # -- transfer functions ---------------------------------------------------------------------
 DECLARATIVE_TF_KINDS = ("signal", "gaussian_encoder", "dopamine_rule", "twist_decoder")

@@ -15,7 +15,12 @@ import typer
 
 from bibikit.cli import app
 
-ENGINE_HELP = "Brain engine: numpy (built in) or nest (pip install 'bibikit[nest]')."
+ENGINE_HELP = (
+    "Brain engine: numpy (bibikit's built-in engine, compiled by numba) or nest "
+    "(NEST 3.10: pip install 'bibikit[nest]')."
+)
+TRUST_HELP = ("Run the spec's Python with your full rights (files, processes, network) "
+              "instead of the restricted policy: only for a spec whose author you trust.")
 
 
 def _progress_printer() -> Any:
@@ -57,6 +62,19 @@ def _print_summary(summary: dict[str, Any], as_json: bool) -> None:
         f"{summary['wall_s']:.2f} s ({summary['rtf']:.1f}x real time) on {summary['engine']}\n"
         f"events: {events}\nrecording: {summary['recording']}\ndigest: {summary['digest']}"
     )
+    if "profile" in summary:
+        print(format_profile(summary["profile"]))
+
+
+def format_profile(profile: dict[str, Any]) -> str:
+    """The stage breakdown as a table: µs per control period and share of the wall time."""
+    wall = profile["wall_s"] or 1.0
+    lines = [f"time per control period ({profile['periods']} periods):"]
+    stages = sorted(profile["stages_s"].items(), key=lambda item: -item[1])
+    for name, seconds in stages:
+        lines.append(f"  {name:<24} {profile['per_period_us'][name]:9.1f} us "
+                     f"{100 * seconds / wall:5.1f} %")
+    return "\n".join(lines)
 
 
 @app.command()
@@ -70,12 +88,23 @@ def run(
     threads: int = typer.Option(1, min=1, help="Brain engine threads (NEST)."),
     gui: bool = typer.Option(False, "--gui", help="Open pybullet's window."),
     as_json: bool = typer.Option(False, "--json", help="Print the run summary as JSON."),
+    profile: bool = typer.Option(False, "--profile",
+                                 help="Time each stage of the loop; add it to the summary."),
+    trust: bool = typer.Option(False, "--trust", help=TRUST_HELP),
+    call_budget: float = typer.Option(
+        1.0, min=0, help="Wall seconds one call of a transfer function may take (0: none)."),
+    memory_limit: float = typer.Option(
+        1024.0, min=0, help="MB the run's memory may grow while the spec's Python runs "
+        "(0: none)."),
 ) -> None:
     """Run an experiment and record it to one MCAP file."""
     from bibikit.runtime import Experiment
+    from bibikit.sandbox import Limits
 
+    limits = Limits(call_s=call_budget, memory_mb=memory_limit)
     experiment = Experiment(path, seed=seed, engine=engine, out=out or Path(f"{path.stem}.mcap"),
-                            duration=duration, overrides=set_, threads=threads, gui=gui)
+                            duration=duration, overrides=set_, threads=threads, gui=gui,
+                            profile=profile, trust=trust, limits=limits)
     with experiment:
         summary = experiment.run(progress=_progress_printer())
     _print_summary(summary.to_dict(), as_json)
@@ -85,15 +114,22 @@ def run(
 def replay(
     recording: Path = typer.Argument(..., help="A recording made by bibikit run."),
     as_json: bool = typer.Option(False, "--json", help="Print the result as JSON."),
+    trust: bool = typer.Option(False, "--trust", help=TRUST_HELP),
 ) -> None:
     """Re-run a recording from its attachments alone and check that the digest matches."""
     from bibikit.runtime.replay import replay as replay_recording
 
-    result = replay_recording(recording)
+    result = replay_recording(recording, trust=trust)
     if as_json:
         print(json.dumps(result, sort_keys=True))
     else:
         verdict = "match" if result["match"] else "MISMATCH"
+        if result.get("compared") == "content":
+            verdict += (f" (an older recording format: {result['messages']} messages compared "
+                        "by content; the replay's digest is of the current format)")
+        if not result["complete"]:
+            verdict += (f" (the recording was not finished: compared the periods it holds, "
+                        f"up to t = {result['until_s']:.3f} s)")
         print(f"{verdict}\nrecorded: {result['recorded']}\nreplayed: {result['replayed']}")
     raise typer.Exit(0 if result["match"] else 1)
 

@@ -20,26 +20,33 @@ def validate(
     path: Annotated[Path, typer.Argument(help="An .exc, a .bibi or a YAML spec.")],
     format: Annotated[str, typer.Option("--format", help="Output: text or json.")] = "text",
 ) -> None:
-    """Check a spec (and the files it references) without running anything.
+    """Check a spec (and the files it references) without running anything, and list the
+    Python it would run (sha256 each) with the restricted policy's verdict.
 
     Exit 0 when valid (warnings allowed), 1 when invalid, 2 on a usage error. (``sys.exit``:
     the app runs with ``standalone_mode=False``, where a ``typer.Exit`` code is dropped.)
     """
     from bibikit.errors import UserError
-    from bibikit.spec import validate as run_checks
-    from bibikit.spec.loader import check_spec_path
+    from bibikit.spec.loader import check_spec_path, inspect
 
     if format not in ("text", "json"):
         raise UserError(f"unknown format '{format}'", hint="use text or json", exit_code=2)
     check_spec_path(path)
-    diagnostics = run_checks(path)
+    diagnostics, python = inspect(path)
+    refusals = [d for entry in python for d in entry.refusals]
     errors = sum(d.severity == "error" for d in diagnostics)
+    warnings = len(diagnostics) - errors + len(refusals)
     if format == "json":
-        typer.echo(json.dumps([d.as_dict() for d in diagnostics], indent=2))
+        items = [d.as_dict() for d in diagnostics]
+        for entry in python:
+            items += [entry.as_dict(), *(d.as_dict() for d in entry.refusals)]
+        typer.echo(json.dumps(items, indent=2))
     else:
         for d in diagnostics:
             typer.echo(d.render())
-        warnings = len(diagnostics) - errors
+        for entry in python:
+            for d in (entry.listing(), *entry.refusals):
+                typer.echo(d.render())
         verdict = "invalid" if errors else "valid"
         typer.echo(f"{path}: {verdict} ({errors} error(s), {warnings} warning(s))")
     sys.exit(1 if errors else 0)
@@ -48,17 +55,31 @@ def validate(
 @app.command()
 def convert(
     path: Annotated[Path, typer.Argument(help="An .exc, a .bibi or a YAML spec.")],
-    to: Annotated[str, typer.Option("--to", help="Target spelling: yaml or xml.")],
+    to: Annotated[
+        str | None, typer.Option("--to", help="Target spelling: yaml or xml.")
+    ] = None,
     out: Annotated[
         Path | None, typer.Option("--out", help="Output folder [the spec's folder].")
     ] = None,
+    upgrade: Annotated[
+        bool, typer.Option("--upgrade", help="Rewrite the spec in place in the current format.")
+    ] = False,
 ) -> None:
-    """Convert a spec between the NRP XML and the YAML spelling (lossless)."""
+    """Convert a spec between the NRP XML and the YAML spelling (lossless), or rewrite it
+    in the current spec format (--upgrade)."""
+    from bibikit.errors import UserError
     from bibikit.spec.convert import check_spelling
     from bibikit.spec.convert import convert as run_convert
+    from bibikit.spec.convert import upgrade as run_upgrade
 
-    for written in run_convert(path, check_spelling(to), out):
-        typer.echo(str(written))
+    if upgrade == (to is not None):
+        raise UserError("give either --to yaml|xml or --upgrade", exit_code=2)
+    if upgrade and out is not None:
+        raise UserError("--upgrade rewrites the spec in place; --out goes with --to",
+                        exit_code=2)
+    written = run_upgrade(path) if upgrade else run_convert(path, check_spelling(to), out)
+    for file in written:
+        typer.echo(str(file))
 
 
 @app.command()

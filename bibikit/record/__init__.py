@@ -1,8 +1,9 @@
 """The experiment recording: one MCAP file per run, and the readers that check it.
 
 Write with :class:`Recorder`; read with :func:`read_messages`, :func:`read_manifest`,
-:func:`read_attachments`, :func:`read_digest`; check with :func:`verify`; recover a
-crash-truncated file with :func:`salvage`. See docs/recording.md for topics, schemas and the digest.
+:func:`read_attachments`, :func:`read_digest` (or :func:`read_contents`, which also
+reads a crash-truncated file); check with :func:`verify`; recover a crash-truncated
+file with :func:`salvage`. See docs/recording.md for topics, schemas and the digest.
 """
 
 from __future__ import annotations
@@ -11,10 +12,13 @@ from bibikit.record.digest import MessageDigest
 from bibikit.record.encoding import encode
 from bibikit.record.manifest import base_manifest
 from bibikit.record.reader import (
+    Contents,
     RecordingError,
     SalvageResult,
     VerifyResult,
+    prefix_digest,
     read_attachments,
+    read_contents,
     read_digest,
     read_manifest,
     read_messages,
@@ -22,17 +26,22 @@ from bibikit.record.reader import (
     salvage,
     verify,
 )
-from bibikit.record.writer import Recorder
+from bibikit.record.writer import Recorder, RecordingWriteError, check_writable
 
 __all__ = [
+    "Contents",
     "MessageDigest",
     "Recorder",
     "RecordingError",
+    "RecordingWriteError",
     "SalvageResult",
     "VerifyResult",
     "base_manifest",
+    "check_writable",
     "encode",
+    "prefix_digest",
     "read_attachments",
+    "read_contents",
     "read_digest",
     "read_manifest",
     "read_messages",

@@ -1,22 +1,27 @@
-"""Writing one experiment recording (MCAP with JSON messages and JSON Schema schemas).
+"""Writing one experiment recording (MCAP; JSON messages with JSON Schema schemas, and
+Foxglove's own protobuf messages where Foxglove's panels read them).
 
-Small chunks written to an unbuffered file keep a crash's loss to the last chunk (about
-64 KiB of messages); the manifest and the spec files go first, so even a truncated file says
-what produced it. The file is finished on every exit path: use the :class:`Recorder` as a
-context manager and it writes a final ``end`` event with how the run ended.
+The file is written by foxglove-sdk's MCAP writer (Rust), in about half the time the pure-Python
+``mcap`` writer takes (``benchmarks/recording.py``); a channel's records are written with its
+first message. Small chunks written to an
+unbuffered file keep a crash's loss to the last chunk (about 64 KiB of messages); the manifest
+and the spec files go first, so even a truncated file says what produced it. The file is
+finished on every exit path: use the :class:`Recorder` as a context manager and it writes a
+final ``end`` event with how the run ended.
 """
 
 from __future__ import annotations
 
 import json
 import os
-from collections.abc import Sequence
+import shutil
+from collections.abc import Iterator, Sequence
+from contextlib import contextmanager
 from pathlib import Path
 from types import TracebackType
 from typing import Any, Self
 
-from mcap.writer import CompressionType, Writer
-
+from bibikit.errors import UserError
 from bibikit.record.digest import MessageDigest
 from bibikit.record.encoding import encode, numpy_default
 from bibikit.record.schemas import EVENT
@@ -26,14 +31,43 @@ MANIFEST_NAME = "bibikit.manifest"
 DIGEST_NAME = "bibikit.digest"
 CHUNK_SIZE = 64 * 1024
 PROFILE = "bibikit"
+SCHEMA_ENCODINGS = {"json": "jsonschema", "protobuf": "protobuf"}
+"""The schema encoding of each message encoding a recording uses."""
+MIN_FREE_BYTES = 4 * 2**20
+"""Free space a recording's disk must have when a run starts (the first chunks)."""
 
 
-def _compression() -> CompressionType:
+class RecordingWriteError(UserError):
+    """The recording cannot be written (an unwritable path, a full disk): before the run
+    when it can be known, else the run stops; what was written stays readable up to its
+    last whole chunk."""
+
+
+def check_writable(path: str | Path) -> None:
+    """Refuse, before a run is built, a recording path that cannot be written: a folder, a
+    missing or read-only folder, a disk with less than :data:`MIN_FREE_BYTES` free.
+
+    Raises:
+        RecordingWriteError: saying which and why.
+    """
+    path = Path(path)
+    if path.is_dir():
+        raise RecordingWriteError(f"cannot write the recording {path}: it is a folder",
+                                  hint="give --out a file name, e.g. run.mcap")
+    existed = path.exists()
     try:
-        import zstandard  # noqa: F401
-    except ImportError:
-        return CompressionType.NONE
-    return CompressionType.ZSTD
+        os.close(os.open(path, os.O_WRONLY | os.O_CREAT, 0o644))
+    except OSError as error:
+        raise RecordingWriteError(f"cannot write the recording {path}: {error.strerror}",
+                                  hint="write it to a folder you can write to (--out)"
+                                  ) from None
+    if not existed:
+        path.unlink()
+    free = shutil.disk_usage(path.parent if str(path.parent) else ".").free
+    if free < MIN_FREE_BYTES:
+        raise RecordingWriteError(
+            f"cannot write the recording {path}: only {free // 1024} KiB free on its disk",
+            hint="free some space, or write it elsewhere (--out)")
 
 
 class Recorder:
@@ -50,28 +84,33 @@ class Recorder:
         self, path: str | Path, *, manifest: dict[str, Any],
         attachments: Sequence[tuple[str, bytes]] = (),
     ) -> None:
+        import foxglove
+        from foxglove.mcap import MCAPCompression, MCAPWriteOptions
+
         self.path = Path(path)
-        self._file = _DirectFile(self.path)
-        self._writer = Writer(self._file, chunk_size=CHUNK_SIZE, compression=_compression())
-        self._writer.start(profile=PROFILE, library=f"bibikit+{self._writer_library()}")
-        self._channels: dict[str, int] = {}
-        self._schemas: dict[str, int] = {}
+        self._channels: dict[str, Any] = {}
         self._digest = MessageDigest()
         self._last_time = 0
         self._result: str | None = None
-        self._writer.add_metadata(MANIFEST_NAME, {"json": json.dumps(
-            manifest, sort_keys=True, default=numpy_default)})
-        for name, data in attachments:
-            self._writer.add_attachment(
-                create_time=0, log_time=0, name=name, media_type=_media_type(name), data=data
-            )
-        self.register(EVENTS_TOPIC, *EVENT)
-
-    @staticmethod
-    def _writer_library() -> str:
-        from importlib.metadata import version
-
-        return f"mcap-python/{version('mcap')}"
+        self._broken: OSError | None = None
+        with self._writing(0):
+            self._file = _DirectFile(self.path)
+        try:
+            with self._writing(0):
+                self._context = foxglove.Context()  # this recording's channels only
+                options = MCAPWriteOptions(compression=MCAPCompression.Zstd, profile=PROFILE,
+                                           chunk_size=CHUNK_SIZE, compression_threads=0)
+                self._writer = foxglove.open_mcap(self._file, context=self._context,
+                                                  writer_options=options)
+                self._writer.write_metadata(MANIFEST_NAME, {"json": json.dumps(
+                    manifest, sort_keys=True, default=numpy_default)})
+                for name, data in attachments:
+                    self._writer.attach(create_time=0, log_time=0, name=name,
+                                        media_type=_media_type(name), data=data)
+            self.register(EVENTS_TOPIC, *EVENT)
+        except RecordingWriteError:
+            self._file.close()
+            raise
 
     @property
     def closed(self) -> bool:
@@ -88,16 +127,32 @@ class Recorder:
         """Messages written so far."""
         return self._digest.count
 
-    def register(self, topic: str, schema_name: str, schema: dict[str, Any]) -> None:
-        """Declare ``topic`` with its JSON Schema; registering the same topic twice is a no-op."""
+    def register(self, topic: str, schema_name: str, schema: dict[str, Any] | bytes,
+                 encoding: str = "json") -> None:
+        """Declare ``topic`` and its schema; registering the same topic twice is a no-op.
+
+        Args:
+            topic: the channel's topic.
+            schema_name: e.g. ``bibikit.Imu``, ``foxglove.FrameTransforms``.
+            schema: a JSON Schema (``json``), or a serialized protobuf FileDescriptorSet
+                (``protobuf``).
+            encoding: the messages' encoding, ``json`` or ``protobuf``.
+        """
+        import foxglove
+
         if topic in self._channels:
             return
-        schema_id = self._schemas.get(schema_name)
-        if schema_id is None:
-            data = json.dumps(schema, sort_keys=True).encode("utf-8")
-            schema_id = self._writer.register_schema(schema_name, "jsonschema", data)
-            self._schemas[schema_name] = schema_id
-        self._channels[topic] = self._writer.register_channel(topic, "json", schema_id)
+        if encoding not in SCHEMA_ENCODINGS:
+            raise ValueError(f"message encoding {encoding!r} is not one of "
+                             f"{', '.join(SCHEMA_ENCODINGS)}")
+        data = schema if isinstance(schema, bytes) else json.dumps(
+            schema, sort_keys=True).encode("utf-8")
+        record = foxglove.Schema(name=schema_name, encoding=SCHEMA_ENCODINGS[encoding],
+                                 data=data)
+        channel = foxglove.Channel(topic, message_encoding=encoding, schema=record,
+                                   context=self._context)
+        # the native channel's log, without the Python wrapper's checks (a third of its cost)
+        self._channels[topic] = (channel, channel.base.log)
 
     def write(self, topic: str, log_time_ns: int, payload: dict[str, Any] | bytes) -> None:
         """Record one message at simulated time ``log_time_ns`` (also its publish time).
@@ -105,23 +160,22 @@ class Recorder:
         Args:
             topic: a registered topic.
             log_time_ns: simulated time (ns), not before the previous message's.
-            payload: a JSON-ready dict, or JSON bytes already encoded with
-                :func:`bibikit.record.encoding.encode`.
+            payload: a JSON-ready dict (JSON topics), or the message's encoded bytes.
         """
         if self._result is not None:
             raise RuntimeError(f"recording {self.path} is closed")
         channel = self._channels.get(topic)
         if channel is None:
             raise KeyError(f"topic {topic!r} was not registered")
+        log = channel[1]
         if log_time_ns < self._last_time:
             raise ValueError(
                 f"{topic} at {log_time_ns} ns is before the previous message ({self._last_time} ns)"
             )
         data = payload if isinstance(payload, bytes) else encode(payload)
-        self._writer.add_message(
-            channel, log_time=log_time_ns, data=data, publish_time=log_time_ns,
-            sequence=self._digest.count,
-        )
+        log(data, log_time_ns)
+        if self._file.failure is not None:  # checked inline: this runs for every message
+            raise self._write_failure(self._file.failure, log_time_ns)
         self._digest.update(topic, log_time_ns, data)
         self._last_time = log_time_ns
 
@@ -129,10 +183,34 @@ class Recorder:
         """Attach a file made during the run (e.g. a transfer function's CSV recording)."""
         if self._result is not None:
             raise RuntimeError(f"recording {self.path} is closed")
-        self._writer.add_attachment(
-            create_time=0, log_time=log_time_ns, name=name, media_type=_media_type(name),
-            data=data,
-        )
+        with self._writing(log_time_ns):
+            self._writer.attach(
+                create_time=0, log_time=log_time_ns, name=name, media_type=_media_type(name),
+                data=data,
+            )
+
+    @contextmanager
+    def _writing(self, log_time_ns: int) -> Iterator[None]:
+        """Turn a failed write (a full disk, a file-size limit) into a RecordingWriteError;
+        after it the file is left as it is, readable up to its last whole chunk."""
+        if self._broken is not None:
+            raise RecordingWriteError(f"the recording {self.path} could not be written: "
+                                      f"{self._broken.strerror}")
+        try:
+            yield
+            failed = self._file.failure if hasattr(self, "_file") else None
+            if failed is not None:  # the write the native writer could not make
+                raise failed
+        except OSError as error:
+            raise self._write_failure(error, log_time_ns) from None
+
+    def _write_failure(self, error: OSError, log_time_ns: int) -> RecordingWriteError:
+        self._broken = error
+        return RecordingWriteError(
+            f"writing the recording {self.path} failed at t = {log_time_ns / 1e9:.3f} s: "
+            f"{error.strerror or error}",
+            hint="the part written is readable up to its last whole chunk (bibikit report "
+                 "and bibikit replay read it); free some space and run again")
 
     def event(self, log_time_ns: int, kind: str, data: dict[str, Any] | None = None) -> None:
         """Record an experiment event (fall, reset, TF disabled, ...) on ``/experiment/events``."""
@@ -147,14 +225,20 @@ class Recorder:
         if self._result is not None:
             return self._result
         try:
-            self.event(self._last_time, "end", {"status": status})
-            digest = self._digest.hexdigest()
-            self._writer.add_metadata(
-                DIGEST_NAME, {"digest": digest, "message_count": str(self._digest.count)}
-            )
-            self._writer.finish()
-            self._result = digest
+            if self._broken is None:
+                self.event(self._last_time, "end", {"status": status})
+                digest = self._digest.hexdigest()
+                with self._writing(self._last_time):
+                    self._writer.write_metadata(
+                        DIGEST_NAME, {"digest": digest, "message_count": str(self._digest.count)}
+                    )
+                    self._writer.close()
+                self._result = digest
+        except RecordingWriteError:
+            pass  # the file stays as written: readable up to its last whole chunk
         finally:
+            for channel, _ in self._channels.values():
+                channel.close()
             self._file.close()
             if self._result is None:
                 self._result = self._digest.hexdigest()
@@ -178,21 +262,37 @@ class Recorder:
 class _DirectFile:
     """A write-only file without a user-space buffer: each record or finished chunk the MCAP
     writer emits reaches the operating system at once, so a killed process loses at most
-    the chunk being built."""
+    the chunk being built. The writer seeks back to fill in a finished chunk's lengths.
+
+    The native writer would only log an error raised here and go on (then fail an assertion
+    on the file position), so the first failed write (a full disk) is kept in
+    :attr:`failure` for the :class:`Recorder` to raise, and from then on nothing more is
+    written: writes and seeks only move a position the writer can trust.
+    """
 
     def __init__(self, path: Path) -> None:
         self._fd = os.open(path, os.O_WRONLY | os.O_CREAT | os.O_TRUNC, 0o644)
+        self.failure: OSError | None = None
         self._position = 0
+        self._end = 0
 
     def write(self, data: bytes) -> int:
-        view = memoryview(data)
-        while view:
-            written = os.write(self._fd, view)
-            view = view[written:]
+        if self.failure is None:
+            view = memoryview(data)
+            try:
+                while view:
+                    view = view[os.write(self._fd, view):]
+            except OSError as error:
+                self.failure = error
         self._position += len(data)
+        self._end = max(self._end, self._position)
         return len(data)
 
-    def tell(self) -> int:
+    def seek(self, offset: int, whence: int = os.SEEK_SET) -> int:
+        base = {os.SEEK_SET: 0, os.SEEK_CUR: self._position, os.SEEK_END: self._end}[whence]
+        self._position = base + offset
+        if self.failure is None:
+            os.lseek(self._fd, self._position, os.SEEK_SET)
         return self._position
 
     def flush(self) -> None:

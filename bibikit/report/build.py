@@ -16,10 +16,10 @@ from typing import Any
 import numpy as np
 
 from bibikit.errors import UserError
-from bibikit.record import read_manifest
+from bibikit.record import read_contents
 from bibikit.report import html
 from bibikit.report.metrics import Condition, Metrics, evaluate, success_conditions
-from bibikit.report.series import RunSeries, load_series
+from bibikit.report.series import RunSeries, series_of
 from bibikit.report.sweep_table import RESULTS_FILE, ResultsTable, read_results
 from bibikit.report.tables import columns, criterion_text, metric_cells
 from bibikit.report.tuning import curves_of_recording
@@ -62,7 +62,10 @@ def collect_recordings(paths: Sequence[Path]) -> list[Path]:
 
 def _engine_name(manifest: dict[str, Any]) -> str:
     engine = manifest.get("engine", "")
-    return str(engine.get("engine", "")) if isinstance(engine, dict) else str(engine)
+    if not isinstance(engine, dict):
+        return str(engine)
+    # recordings made before the engine entry was named once said "engine"
+    return str(engine.get("name", engine.get("engine", "")))
 
 
 def _seed_key(manifest: dict[str, Any]) -> int:
@@ -70,8 +73,11 @@ def _seed_key(manifest: dict[str, Any]) -> int:
     return seed if isinstance(seed, int) else -1
 
 
-def _load(path: Path) -> tuple[dict[str, Any], RunSeries]:
-    return read_manifest(path), load_series(path)
+def _load(path: Path) -> tuple[dict[str, Any], RunSeries, bool]:
+    """A recording's manifest, series, and whether it was finished (a killed run's is read
+    up to its last whole chunk)."""
+    contents = read_contents(path)
+    return contents.manifest, series_of(contents), contents.complete
 
 
 def build_report(recording: Path, out: Path) -> Report:
@@ -84,7 +90,7 @@ def build_report(recording: Path, out: Path) -> Report:
     """
     from bibikit.report import figures
 
-    manifest, series = _load(recording)
+    manifest, series, complete = _load(recording)
     conditions = success_conditions(manifest)
     metrics = evaluate(series, conditions)
     out.mkdir(parents=True, exist_ok=True)
@@ -117,6 +123,9 @@ def build_report(recording: Path, out: Path) -> Report:
         ("total falls", str(metrics.total_falls)),
         ("success criterion", criterion_text(conditions)),
     ]
+    if not complete:
+        facts.append(("recording", f"not finished (the run was killed): the periods up to "
+                                   f"t = {series.duration_s:.2f} s, its last whole chunk"))
     page = html.page(
         series.name or recording.stem,
         facts,
@@ -135,7 +144,7 @@ def build_sweep_report(recordings: Sequence[Path], out: Path) -> Report:
     are judged by their experiment's criterion)."""
     from bibikit.report import figures
 
-    loaded = [(path, *_load(path)) for path in recordings]
+    loaded = [(path, *_load(path)[:2]) for path in recordings]
     loaded.sort(key=lambda item: (_seed_key(item[1]), item[0].name))
     out.mkdir(parents=True, exist_ok=True)
     conditions = success_conditions(loaded[0][1]) if loaded else []
@@ -253,7 +262,7 @@ def build_grid_report(results: Path, out: Path) -> Report:
             if not path.is_file():
                 raise UserError(f"{results}: the recording {row['recording']} of a completed "
                                 "point is missing", hint="run the sweep again to remake it")
-            loaded[row["recording"]] = _load(path)
+            loaded[row["recording"]] = _load(path)[:2]
     if not loaded:
         raise UserError(f"{results}: no point of the sweep has completed")
     conditions = success_conditions(next(iter(loaded.values()))[0])

@@ -11,7 +11,7 @@ line is a thin layer over this class.
 from __future__ import annotations
 
 import tempfile
-from collections.abc import Callable, Sequence
+from collections.abc import Callable
 from pathlib import Path
 from types import TracebackType
 from typing import Any, Self
@@ -19,8 +19,10 @@ from typing import Any, Self
 from bibikit.runtime.compile import compile_spec
 from bibikit.runtime.loop import ClosedLoop
 from bibikit.runtime.results import Observation, RunSummary
+from bibikit.sandbox import Limits, Sandbox
 from bibikit.simtime import NS_PER_S, s_to_ns
 from bibikit.spec import Spec, load
+from bibikit.spec.loader import Overrides
 
 
 class Experiment:
@@ -32,9 +34,16 @@ class Experiment:
         engine: brain engine, ``numpy`` (built in, numba-compiled) or ``nest``.
         out: the MCAP recording to write [a new file in a temporary folder].
         duration: simulated seconds of the run [the spec's timeout].
-        overrides: ``dotted.key=VALUE`` spec overrides, when ``spec`` is a path.
+        overrides: spec overrides when ``spec`` is a path: ``["experiment.seed=3"]`` or
+            ``{"experiment.seed": 3}`` (as :func:`bibikit.load` takes them).
         threads: brain engine threads (NEST; results depend on it).
         gui: open pybullet's window.
+        profile: time each stage of every period; the summary's ``profile`` says where the
+            wall time went (``bibikit run --profile``).
+        trust: run the spec's Python with your full rights instead of the restricted policy
+            (only for a spec whose author you trust; the limits still apply).
+        limits: the per-call budget, load budget and memory ceiling of the spec's Python
+            [:class:`bibikit.Limits` defaults: 1 s a call, 1024 MB].
 
     Raises:
         SpecError: when the spec at ``spec`` has errors (``.diagnostics`` lists them).
@@ -49,22 +58,28 @@ class Experiment:
         engine: str = "numpy",
         out: str | Path | None = None,
         duration: float | None = None,
-        overrides: Sequence[str] = (),
+        overrides: Overrides = (),
         threads: int = 1,
         gui: bool = False,
+        profile: bool = False,
+        trust: bool = False,
+        limits: Limits | None = None,
     ) -> None:
         self.spec = spec if isinstance(spec, Spec) else load(Path(spec), overrides=overrides)
         self._engine_name, self._threads, self._gui = engine, threads, gui
+        self._profile = profile
+        self._trust, self._limits = trust, limits
         self._duration = duration
         self._out = Path(out) if out is not None else None
         self._loop = self._start(seed)
 
     def _start(self, seed: int | None) -> ClosedLoop:
-        plan = compile_spec(self.spec, seed=seed, duration_s=self._duration)
+        sandbox = Sandbox(trusted=self._trust, limits=self._limits)
+        plan = compile_spec(self.spec, seed=seed, duration_s=self._duration, sandbox=sandbox)
         name = f"{Path(plan.entry).stem or 'run'}.mcap"
         out = self._out or Path(tempfile.mkdtemp(prefix="bibikit-")) / name
         return ClosedLoop(plan, out=out, engine=self._engine_name, threads=self._threads,
-                          gui=self._gui)
+                          gui=self._gui, profile=self._profile, sandbox=sandbox)
 
     @property
     def loop(self) -> ClosedLoop:

@@ -13,7 +13,7 @@ from __future__ import annotations
 import ast
 import os
 from dataclasses import dataclass
-from pathlib import Path
+from pathlib import Path, PurePosixPath
 
 from bibikit.spec.files import EscapesRoot, resolve_ref
 
@@ -50,6 +50,17 @@ def search_places(root: Path) -> list[tuple[str, Path, str]]:
         places.append(("models", Path(models), f"${MODELS_ENV} ({models})"))
     places.append(("library", LIBRARY, "bibikit's library of NRP brain scripts"))
     return places
+
+
+def is_library_script(ref: str, data: bytes) -> bool:
+    """Whether ``data`` is bibikit's own library script for ``ref`` (byte for byte): bibikit's
+    code, not the spec's, so it runs trusted (also when a replay unpacked it from a
+    recording)."""
+    try:
+        copy = LIBRARY.joinpath(*PurePosixPath(ref).parts).resolve()
+    except (OSError, ValueError):
+        return False
+    return copy.is_relative_to(LIBRARY) and copy.is_file() and copy.read_bytes() == data
 
 
 def find_brain_script(ref: str, root: Path) -> FoundScript | None:

@@ -1,35 +1,32 @@
-"""The globals NRP transfer-function files run in, without ROS.
+"""The names NRP transfer-function files run with, without ROS.
 
 NRP exec'd TF code inside its ``hbp_nrp_cle.tf_framework`` module, so TF files use ``nrp``,
-``Topic``, ``geometry_msgs``, ``sensor_msgs``, ``std_msgs``, ``np``, ``clientLogger``... without
-importing them; the same names are provided here. Randomness is seeded: ``random`` and
-``np.random`` in a TF file (given, or imported there) draw from the TF's own stream
-``tf.<name>``, so a TF's random choices repeat with the seed and never shift other streams.
+``Topic``, ``geometry_msgs``, ``sensor_msgs``, ``std_msgs``, ``gazebo_msgs``, ``np``, ``cv2``,
+``CvBridge``, ``clientLogger``... without importing them; the same names are provided here,
+and importing the NRP's packages (``hbp_nrp_cle.tf_framework.tf_lib``,
+``hbp_nrp_cle.robotsim.RobotInterface``, ``sensor_msgs.msg``, ``cv_bridge``) gives bibikit's
+versions. The :class:`~bibikit.sandbox.Sandbox` of the run makes the namespace from them
+(restricted or trusted). Randomness is seeded: ``random`` and ``np.random`` in a TF file
+(given, or imported there) draw from the TF's own stream ``tf.<name>``, so a TF's random
+choices repeat with the seed and never shift other streams.
 """
 
 from __future__ import annotations
 
-import builtins
 import random as _random
 import re
-from types import ModuleType, SimpleNamespace
 from typing import Any
 
-import numpy as _np
+import numpy as np
 
-from bibikit.msgs import (
-    cle,
-    cle_ros_msgs,
-    geometry,
-    geometry_msgs,
-    sensor,
-    sensor_msgs,
-    std,
-    std_msgs,
-)
+from bibikit.msgs import PACKAGES, geometry, std
+from bibikit.sandbox import Facade, Sandbox
+from bibikit.sandbox.facades import cv2_global, library_modules, numpy_module
 from bibikit.seeding import stream
+from bibikit.tf import cv_bridge
 from bibikit.tf.api import ClientLogger, NrpApi
 from bibikit.tf.topics import Topic
+from bibikit.vocabulary import TF_KIND_DECORATORS, TF_MAP_DECORATORS
 
 _FIRST_DEF = re.compile(r"^\s*def\s+(\w+)\s*\(", re.MULTILINE)
 
@@ -42,63 +39,56 @@ def tf_name_of(code: str, filename: str) -> str:
     return re.sub(r"\W", "_", filename.rsplit("/", 1)[-1].rsplit(".", 1)[0])
 
 
-class SeededNumpy(ModuleType):
-    """``numpy`` whose ``random`` attribute is a seeded ``RandomState`` (legacy API:
-    ``np.random.rand``, ``uniform``, ``randint``, ...) on the TF's stream."""
-
-    def __init__(self, random_state: _np.random.RandomState) -> None:
-        super().__init__("numpy")
-        self.random = random_state
-
-    def __getattr__(self, name: str) -> Any:
-        return getattr(_np, name)
+_CV_BRIDGE = Facade("cv_bridge", {"CvBridge": cv_bridge.CvBridge,
+                                  "CvBridgeError": cv_bridge.CvBridgeError}, restricted=False)
 
 
-def _seeded(seed: int, name: str) -> tuple[_random.Random, SeededNumpy]:
-    generator = stream(seed, f"tf.{name}")
-    python_random = _random.Random(int(generator.integers(0, 2**63)))
-    return python_random, SeededNumpy(_np.random.RandomState(generator.bit_generator))
-
-
-def _messages_module(name: str) -> Any:
-    table = {"geometry_msgs": geometry_msgs, "sensor_msgs": sensor_msgs, "std_msgs": std_msgs,
-             "cle_ros_msgs": cle_ros_msgs, "geometry_msgs.msg": geometry,
-             "sensor_msgs.msg": sensor, "std_msgs.msg": std, "cle_ros_msgs.msg": cle}
-    return table.get(name)
+def nrp_packages(nrp: NrpApi) -> dict[str, Any]:
+    """The NRP's own packages a TF file may import, by dotted name: ``hbp_nrp_cle`` (its
+    ``tf_framework`` is ``nrp``, with ``tf_lib``; ``robotsim.RobotInterface.Topic``), the
+    ROS message packages and ``cv_bridge``."""
+    interface = Facade("hbp_nrp_cle.robotsim.RobotInterface", {"Topic": Topic},
+                       restricted=False)
+    robotsim = Facade("hbp_nrp_cle.robotsim", {"RobotInterface": interface}, restricted=False)
+    packages: dict[str, Any] = {
+        "hbp_nrp_cle": Facade("hbp_nrp_cle", {"tf_framework": nrp, "robotsim": robotsim},
+                              restricted=False),
+        "hbp_nrp_cle.tf_framework": nrp,
+        "hbp_nrp_cle.tf_framework.tf_lib": nrp.tf_lib,
+        "hbp_nrp_cle.robotsim": robotsim,
+        "hbp_nrp_cle.robotsim.RobotInterface": interface,
+        "cv_bridge": _CV_BRIDGE,
+    }
+    for name, package in PACKAGES.items():
+        packages[name], packages[f"{name}.msg"] = package, package.msg
+    return packages
 
 
 def build_globals(
     nrp: NrpApi, seed: int, tf_name: str, filename: str, logger: ClientLogger,
+    sandbox: Sandbox | None = None,
 ) -> dict[str, Any]:
-    """The globals one TF file is executed in."""
-    python_random, seeded_numpy = _seeded(seed, tf_name)
-    hbp_nrp_cle = SimpleNamespace(tf_framework=nrp)
-    redirected: dict[str, Any] = {
-        "random": python_random, "numpy": seeded_numpy, "hbp_nrp_cle": hbp_nrp_cle,
-        "hbp_nrp_cle.tf_framework": nrp,
+    """The globals one TF file is executed in (in ``sandbox`` [restricted])."""
+    sandbox = sandbox if sandbox is not None else Sandbox()
+    generator = stream(seed, f"tf.{tf_name}")
+    python_random = _random.Random(int(generator.integers(0, 2**63)))
+    seeded_numpy = numpy_module(np.random.RandomState(generator.bit_generator),
+                                restricted=sandbox.restricted)
+    packages = nrp_packages(nrp)
+    modules: dict[str, Any] = {
+        **library_modules(restricted=sandbox.restricted), **packages,
+        "random": python_random, "numpy": seeded_numpy, "numpy.random": seeded_numpy.random,
     }
-
-    def tf_import(name: str, globals_: Any = None, locals_: Any = None, fromlist: Any = (),
-                  level: int = 0) -> Any:
-        if level == 0:
-            if name == "numpy.random":
-                return seeded_numpy.random if fromlist else seeded_numpy
-            top = name.split(".")[0]
-            if name in redirected:  # `import a.b` binds `a`; `from a.b import c` needs a.b
-                return redirected[name] if fromlist else redirected[top]
-            module = _messages_module(name)
-            if module is not None:
-                return module if fromlist else _messages_module(top)
-        return builtins.__import__(name, globals_, locals_, fromlist, level)
-
-    tf_builtins = dict(vars(builtins))
-    tf_builtins["__import__"] = tf_import
-    return {
-        "__builtins__": tf_builtins, "__name__": f"bibikit_tf_{tf_name}", "__file__": filename,
-        "nrp": nrp, "Topic": Topic, "geometry_msgs": geometry_msgs, "sensor_msgs": sensor_msgs,
-        "std_msgs": std_msgs, "cle_ros_msgs": cle_ros_msgs, "np": seeded_numpy,
-        "numpy": seeded_numpy, "random": python_random,
-        "hbp_nrp_cle": hbp_nrp_cle, "clientLogger": logger, "Point": geometry.Point,
-        "Pose": geometry.Pose, "Quaternion": geometry.Quaternion, "Float32": std.Float32,
-        "Int32": std.Int32, "String": std.String,
+    names = {
+        # NRP TF files also use the decorators by their bare names (the NRP ran them inside
+        # its tf_framework module)
+        **{name: getattr(nrp, name) for name in TF_KIND_DECORATORS + TF_MAP_DECORATORS},
+        **PACKAGES,
+        "nrp": nrp, "Topic": Topic, "np": seeded_numpy, "numpy": seeded_numpy,
+        "random": python_random, "hbp_nrp_cle": packages["hbp_nrp_cle"], "clientLogger": logger,
+        "Point": geometry.Point, "Pose": geometry.Pose, "Quaternion": geometry.Quaternion,
+        "Float32": std.Float32, "Int32": std.Int32, "String": std.String,
+        "CvBridge": cv_bridge.CvBridge, "cv2": cv2_global(restricted=sandbox.restricted),
     }
+    return sandbox.namespace(filename, names, modules, what="a transfer function",
+                             module_name=f"bibikit_tf_{tf_name}", stand_ins=("hbp_nrp_cle",))

@@ -11,10 +11,13 @@ NRP's "flawed") and records a ``tf_disabled`` event.
 from __future__ import annotations
 
 from collections.abc import Sequence
+from dataclasses import is_dataclass
 from typing import Any
 
+from bibikit.msgs import nonfinite
+from bibikit.sandbox import LimitExceeded, Refused, Sandbox, failing_line
 from bibikit.tf.adapters import topic_name
-from bibikit.tf.errors import TransferFunctionError, failing_line
+from bibikit.tf.errors import TransferFunctionError, error_text, hint_for
 from bibikit.tf.function import NEURON_MONITOR, NEURON_TO_ROBOT, TransferFunction
 from bibikit.tf.monitor import monitor_payload
 from bibikit.tf.sinks import Sink
@@ -30,9 +33,12 @@ class Scheduler:
         bus: where Neuron2Robot results are published.
         monitors: the device of each NeuronMonitor, by ``id`` of its transfer function.
         events: where ``tf_disabled`` events go.
+        sandbox: where the TFs' code runs.
     """
 
-    def __init__(self, bus: TopicBus, monitors: dict[int, Sink], events: list[Event]) -> None:
+    def __init__(self, bus: TopicBus, monitors: dict[int, Sink], events: list[Event],
+                 sandbox: Sandbox) -> None:
+        self.sandbox = sandbox
         self.bus = bus
         self.monitors = monitors
         self.events = events
@@ -50,28 +56,35 @@ class Scheduler:
 
     def _run(self, tf: TransferFunction, t_s: float) -> None:
         try:
-            result = tf.func(t_s, **{key: tf.adapters[key] for key in tf.mappings})
+            result = self.sandbox.call(tf.func, t_s, **{key: tf.adapters[key]
+                                                        for key in tf.mappings})
             if tf.kind == NEURON_TO_ROBOT and result is not None and tf.topic is not None:
                 self._publish(tf.topic, result)
             elif tf.kind == NEURON_MONITOR and result:
                 self.monitor_records.append(monitor_payload(tf.name, self.monitors[id(tf)]))
-        except Exception as error:
+        except (Exception, LimitExceeded) as error:
             line = failing_line(error, tf.filename, tf.line)
-            message = (f"transfer function '{tf.name}' ({tf.filename}:{line}) raised "
-                       f"{type(error).__name__}: {error} at t = {t_s:.3f} s")
-            if tf.on_error != "disable":
+            message = (f"transfer function '{tf.name}' ({tf.filename}:{line})"
+                       f"{_joined(error)} at t = {t_s:.3f} s")
+            if tf.on_error != "disable" or isinstance(error, LimitExceeded):
                 raise TransferFunctionError(message, tf_name=tf.name, filename=tf.filename,
-                                            line=line, time_s=t_s) from error
+                                            line=line, time_s=t_s, hint=hint_for(error)
+                                            ) from error
             tf.flawed = True
             self.events.append(("tf_disabled", {
                 "tf": tf.name, "file": tf.filename, "line": line, "t_s": t_s,
-                "error": f"{type(error).__name__}: {error}"}))
+                "error": error_text(error)}))
 
     def _publish(self, topic: Topic | str, result: Any) -> None:
         if isinstance(topic, Topic) and topic.type is not None and not isinstance(
                 result, topic.type):
             raise TypeError(f"returned {type(result).__name__}, but {topic.name} carries "
                             f"{topic.type.__name__}")
+        if is_dataclass(result):
+            bad = nonfinite(result)
+            if bad is not None:
+                raise ValueError(f"returned a {type(result).__name__} whose {bad[0]} is "
+                                 f"{bad[1]} (published numbers must be finite)")
         self.bus.publish(topic_name(topic), result)
 
     def take_monitor_records(self) -> list[tuple[str, dict[str, Any]]]:
@@ -84,3 +97,13 @@ def _triggered(tf: TransferFunction) -> bool:
     if "t" in tf.triggers:
         return True
     return any(getattr(tf.adapters.get(k), "changed", False) for k in tf.triggers)
+
+
+def _joined(error: BaseException) -> str:
+    """How an error follows the TF's name and place in a message."""
+    if isinstance(error, LimitExceeded):
+        return f" {error}"
+    if isinstance(error, Refused):
+        return f": {error}"
+    return f" raised {error_text(error)}"
+

@@ -17,23 +17,33 @@ from typing import Any, Self
 import numpy as np
 import pybullet as p
 
+from bibikit.msgs.scene import WORLD_FRAME, VisualShape
 from bibikit.seeding import check_seed, stream
 from bibikit.simtime import NS_PER_S, ms_to_ns, steps_per
 from bibikit.world.actuators import DiffDrive, JointMotors
 from bibikit.world.body import BASE, Body, LinkFrame, load_model
+from bibikit.world.camera import CameraSensor
 from bibikit.world.errors import WorldError, check_positive
 from bibikit.world.events import Event, PushSchedule
-from bibikit.world.plan import PushPlan, WorldPlan
+from bibikit.world.plan import ArenaPlan, PushPlan, WorldPlan
 from bibikit.world.rotation import (
     euler_from_quaternion,
     matrix_from_quaternion,
     quaternion_from_euler,
 )
-from bibikit.world.sensors import BasePoseSensor, ImuSensor, JointStatesSensor
+from bibikit.world.scenery import Scenery
+from bibikit.world.sensors import (
+    BasePoseSensor,
+    ImuSensor,
+    JointStatesSensor,
+    ModelStatesSensor,
+)
 
 MAX_POSITION_M = 1.0e3
 MAX_SPEED_M_S = 1.0e2
 MAX_RATE_RAD_S = 1.0e4
+GROUND_SIZE_M = 20.0
+"""Side of the square a 3D view draws for the (infinite) ground plane."""
 
 
 def _physics_step_ns(step_ms: float) -> int:
@@ -61,6 +71,7 @@ class World:
 
     def __init__(self, plan: WorldPlan, *, seed: int, gui: bool = False):
         self.plan = plan
+        self.gui = gui
         self.seed = check_seed(seed)
         self.step_ns = _physics_step_ns(plan.physics_step_ms)
         if plan.solver_iterations < 1:
@@ -103,10 +114,15 @@ class World:
         step_s = self.step_ns / NS_PER_S
         self._commanded_torques: dict[int, float] = {}
         self.imus = [ImuSensor(s, self.body, gravity, step_s, self.seed) for s in plan.imus]
+        keep_hidden = not self.gui and not any(c.sees_own_robot for c in plan.cameras)
+        self.cameras = [CameraSensor(c, self.body, keep_hidden) for c in plan.cameras]
+        states = [plan.model_states] if plan.model_states else []
         self._sensors: list[Any] = [
             *self.imus,
             *(JointStatesSensor(s, self.body, self._commanded_torques) for s in plan.joint_states),
             *(BasePoseSensor(s, self.body) for s in plan.base_poses),
+            *self.cameras,
+            *(ModelStatesSensor(s, self.body, self.scenery) for s in states),
         ]
         self._actuators: dict[str, DiffDrive | JointMotors] = {}
         for actuator in [
@@ -139,20 +155,20 @@ class World:
         self.reset_robot()
 
     def _build_terrain(self) -> None:
+        """The ground plane, the arena walls, then the static models (a fixed order)."""
         c = self.client
         plane = p.createCollisionShape(p.GEOM_PLANE, physicsClientId=c)
         ground = p.createMultiBody(0, plane, physicsClientId=c)
         p.changeDynamics(ground, BASE, lateralFriction=self.plan.ground_friction, physicsClientId=c)
-        arena = self.plan.arena
-        if arena is None:
-            return
-        span = arena.half_extent + arena.thickness
-        offset = arena.half_extent + arena.thickness / 2
-        for axis, sign in ((0, 1), (0, -1), (1, 1), (1, -1)):
-            half = [span, span, arena.height / 2]
-            half[axis] = arena.thickness / 2
-            center = [0.0, 0.0, arena.height / 2]
-            center[axis] = sign * offset
+        if not self.plan.ground_visual:
+            p.changeVisualShape(ground, BASE, rgbaColor=[0.0, 0.0, 0.0, 0.0], physicsClientId=c)
+        if self.plan.arena is not None:
+            self._build_arena(self.plan.arena)
+        self.scenery = Scenery(self.plan.models, c, self.plan.ground_friction)
+
+    def _build_arena(self, arena: ArenaPlan) -> None:
+        c = self.client
+        for center, half in _walls(arena):
             shape = p.createCollisionShape(p.GEOM_BOX, halfExtents=half, physicsClientId=c)
             visual = p.createVisualShape(p.GEOM_BOX, halfExtents=half, physicsClientId=c)
             wall = p.createMultiBody(0, shape, visual, basePosition=center, physicsClientId=c)
@@ -282,9 +298,11 @@ class World:
 
     def sensor_messages(self) -> dict[str, Any]:
         """The latest reading of every sensor, topic → message (read once per period: asking
-        twice gives the same messages and draws no new noise)."""
+        twice gives the same messages and draws no new noise). A camera is there only in the
+        periods it took a frame in."""
         if self._readings is None:
-            self._readings = {s.topic: s.read(self.time_ns) for s in self._sensors}
+            readings = {s.topic: s.read(self.time_ns) for s in self._sensors}
+            self._readings = {topic: m for topic, m in readings.items() if m is not None}
         return dict(self._readings)
 
     def apply(self, topic: str, message: object) -> None:
@@ -346,10 +364,33 @@ class World:
             imu.at_rest()
         self._readings = None
 
+    def set_material(self, model: str, visual: str, material: str) -> None:
+        """Give a static model's visual the colour of a Gazebo material (a state machine's
+        SetMaterialColorServiceState); it shows from the next camera frame on."""
+        self.scenery.set_material(model, visual, material)
+
     def base_pose(self) -> tuple[np.ndarray, tuple[float, ...]]:
         """The base link's frame in the world: position (m) and quaternion (x, y, z, w)."""
         frame = self.body.frame(self.body.base_link)
         return frame.position, frame.orientation
+
+    def link_poses(self) -> list[tuple[str, tuple[float, ...], tuple[float, ...]]]:
+        """(link name, position (m), quaternion x, y, z, w) of every link of the robot."""
+        return self.body.link_poses()
+
+    def visual_shapes(self) -> list[VisualShape]:
+        """What a 3D view draws: the robot's visual shapes (each in its link's frame) and the
+        world's static objects (in ``world``: the ground, the arena's walls, the scenery)."""
+        shapes = []
+        if self.plan.ground_visual:
+            shapes.append(VisualShape(WORLD_FRAME, "box", (GROUND_SIZE_M, GROUND_SIZE_M, 0.002),
+                                      (0.0, 0.0, -0.001), rgba=(0.55, 0.55, 0.5, 1.0)))
+        arena = self.plan.arena
+        if arena is not None:
+            for center, half in _walls(arena):
+                shapes.append(VisualShape(WORLD_FRAME, "box", tuple(2 * h for h in half),
+                                          tuple(center), rgba=(0.6, 0.45, 0.3, 1.0)))
+        return shapes + self.scenery.visual_shapes() + self.body.visual_shapes()
 
     def base_euler(self) -> tuple[float, float, float]:
         """Roll, pitch, yaw (rad) of the base link, noise-free."""
@@ -372,6 +413,20 @@ class World:
         digest = hashlib.sha256(self.time_ns.to_bytes(8, "little", signed=True))
         digest.update(self.state().tobytes())
         return "sha256:" + digest.hexdigest()
+
+
+def _walls(arena: ArenaPlan) -> list[tuple[list[float], list[float]]]:
+    """(centre, half extents) of the arena's four walls (m), in creation order."""
+    span = arena.half_extent + arena.thickness
+    offset = arena.half_extent + arena.thickness / 2
+    walls = []
+    for axis, sign in ((0, 1), (0, -1), (1, 1), (1, -1)):
+        half = [span, span, arena.height / 2]
+        half[axis] = arena.thickness / 2
+        center = [0.0, 0.0, arena.height / 2]
+        center[axis] = sign * offset
+        walls.append((center, half))
+    return walls
 
 
 def _clearly_sane(frame: LinkFrame) -> bool:

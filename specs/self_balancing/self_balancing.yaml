@@ -6,6 +6,7 @@
 # the pitch error shrank more than expected, below when less. Controls beside it:
 # self_balancing_frozen.yaml, _constant_dopamine.yaml, _shuffled_dopamine.yaml;
 # self_balancing.exc is the same experiment in NRP XML.
+bibikit: 2               # spec format (docs/spec.md)
 experiment:
   name: Self-balancing robot
   description: >-

@@ -4,6 +4,7 @@
 #   bibikit sweep self_balancing_frozen.yaml --seeds 0-9 --jobs 1 --out frozen_k4 \
 #     --set bibi.brain.projections.0.weight=40 --set bibi.brain.projections.1.weight=40 \
 #     --set bibi.brain.projections.2.weight=40
+bibikit: 2               # spec format (docs/spec.md)
 experiment:
   name: Self-balancing robot, plasticity off (control)
   description: >-

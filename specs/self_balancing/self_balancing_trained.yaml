@@ -3,6 +3,7 @@
 # robot is pushed every 10 s as in training. trained_weights.json was written by
 #   bibikit sweep self_balancing.yaml --seeds 0-9 --jobs 2 --out sweep
 #   bibikit weights sweep/self_balancing_seed0.mcap --out trained_weights.json
+bibikit: 2               # spec format (docs/spec.md)
 experiment:
   name: Self-balancing robot, trained weights, plasticity off
   description: >-

@@ -5,6 +5,7 @@
 # they balance too (docs/self_balancing.md). NRP-style Python transfer functions (encode_error.py,
 # dopamine.py, drive.py); self_balancing_gain.exc is the same experiment in NRP XML and
 # self_balancing_gain_declarative.yaml the same rules without Python.
+bibikit: 2               # spec format (docs/spec.md)
 experiment:
   name: Self-balancing robot, learning a gain (direction wired in)
   description: >-

@@ -1,5 +1,6 @@
 # Control: self_balancing_gain.yaml with its dopamine rule replaced by a constant rate, the
 # rule's mean over a run (constant_dopamine.py says how it was measured). Plasticity is on.
+bibikit: 2               # spec format (docs/spec.md)
 experiment:
   name: Self-balancing robot, learning a gain, constant dopamine (control)
   description: >-

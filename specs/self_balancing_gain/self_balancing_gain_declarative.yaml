@@ -1,5 +1,6 @@
 # self_balancing_gain.yaml (a gain learned, the direction wired in) with declarative transfer
 # functions only: the sign of the error is the twist decoder's sign_signal.
+bibikit: 2               # spec format (docs/spec.md)
 experiment:
   name: Self-balancing robot, learning a gain (declarative transfer functions)
   description: >-

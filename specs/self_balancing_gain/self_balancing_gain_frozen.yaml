@@ -4,6 +4,7 @@
 #   bibikit sweep self_balancing_gain_frozen.yaml --seeds 0-9 --jobs 1 \
 #     --set "bibi.brain.projections.0.weight={uniform: {low: 16, high: 40}}" \
 #     --set "bibi.brain.projections.1.weight={uniform: {low: 10, high: 50}}"   # k = 2
+bibikit: 2               # spec format (docs/spec.md)
 experiment:
   name: Self-balancing robot, learning a gain, plasticity off (control)
   description: >-

@@ -1,5 +1,6 @@
 # Control: self_balancing_gain.yaml with its dopamine rule replaced by the rule's own recorded
 # train, played back in 1 s blocks shuffled from the seed (shuffled_dopamine.py). Plasticity on.
+bibikit: 2               # spec format (docs/spec.md)
 experiment:
   name: Self-balancing robot, learning a gain, shuffled dopamine (control)
   description: >-
