@@ -1,5 +1,6 @@
-"""Closed-loop speed: the self-balancing experiment's real-time factor on each engine, against
-the same pybullet stepping alone, measured in the same run, and where each period's time goes.
+"""Closed-loop speed: the gain self-balancing experiment's real-time factor on each engine,
+against the same pybullet stepping alone, measured in the same run, and where each period's
+time goes.
 
     python benchmarks/closed_loop.py [--duration 60] [--spec PATH] [--json] [--no-nest]
         [--husky] [--sandbox]
@@ -187,7 +188,7 @@ def main() -> None:
     parser.add_argument("--duration", type=float, default=60.0, help="simulated seconds")
     parser.add_argument("--json", action="store_true", help="print the JSON summary last")
     parser.add_argument("--no-nest", action="store_true", help="skip the NEST engine")
-    parser.add_argument("--spec", type=Path, default=SPEC, help="the experiment [self-balancing]")
+    parser.add_argument("--spec", type=Path, default=SPEC, help="the experiment [gain balancer]")
     parser.add_argument("--sandbox", action="store_true",
                         help="also time the numpy run trusted, and without limits")
     parser.add_argument("--repeat", type=int, default=3,

@@ -4,7 +4,7 @@ world and sensors, over the same simulated time.
     pip install 'bibikit[rl]'            # stable-baselines3 (and torch)
     python benchmarks/ppo_vs_snn.py [--duration 300] [--seeds 0-2] [--json]
 
-The SNN is the shipped experiment (``specs/self_balancing/self_balancing.exc``: 28 neurons,
+The SNN is the gain experiment (``specs/self_balancing_gain/self_balancing_gain.exc``: 28 neurons,
 dopamine-modulated STDP, online, from its first period): its falls are the recording's fall
 events. The agent is stable-baselines3's PPO (its default MLP policy and hyper-parameters)
 trained on ``bibikit.gym.SpecEnv`` of the same spec (the world, the IMU with its noise, the
@@ -26,7 +26,8 @@ from pathlib import Path
 
 import numpy as np
 
-SPEC = Path(__file__).resolve().parents[1] / "specs" / "self_balancing" / "self_balancing.exc"
+SPEC = (Path(__file__).resolve().parents[1] / "specs" / "self_balancing_gain"
+        / "self_balancing_gain.exc")
 OBSERVATION = ["/robot/imu:pitch", "/robot/imu:angular_velocity.y", "/robot/pose:position.x"]
 ACTION = ["/robot/cmd_vel:linear.x"]
 

@@ -39,7 +39,8 @@ from bibikit.record.foxglove_msgs import encode_frame_transforms, encode_pose_in
 from bibikit.runtime import Experiment
 from bibikit.simtime import NS_PER_S
 
-SPEC = Path(__file__).resolve().parents[1] / "specs" / "self_balancing" / "self_balancing.exc"
+SPEC = (Path(__file__).resolve().parents[1] / "specs" / "self_balancing_gain"
+        / "self_balancing_gain.exc")
 Message = tuple[str, int, bytes]
 
 

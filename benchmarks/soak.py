@@ -1,4 +1,4 @@
-"""Soak: one hour of simulated time of the self-balancing experiment with full recording
+"""Soak: one hour of simulated time of the (gain) self-balancing experiment with full recording
 (voltages and weights every period), restricted as a shared spec runs, sampling the
 process's resident memory and the recording's size once a simulated minute.
 
@@ -23,7 +23,8 @@ from pathlib import Path
 
 from bibikit.runtime import Experiment
 
-SPEC = Path(__file__).resolve().parents[1] / "specs" / "self_balancing" / "self_balancing.exc"
+SPEC = (Path(__file__).resolve().parents[1] / "specs" / "self_balancing_gain"
+        / "self_balancing_gain.exc")
 FULL_RECORDING = ("bibi.recording.every=1",)
 MINUTE_NS = 60 * 10**9
 FIRST_COUNTED_MINUTE = 10

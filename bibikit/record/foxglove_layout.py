@@ -21,8 +21,7 @@ from bibikit.vocabulary import (
     spikes_topic,
 )
 
-RASTER_POPULATIONS = ("sensory_main", "sensory_mult", "motor_main", "motor_mult",
-                      "dopamine_main", "dopamine_mult")
+RASTER_POPULATIONS = ("pitch", "pitch_rate", "speed", "motor", "dopamine")
 """The populations of the shipped self-balancing experiment, drawn in the raster."""
 
 

@@ -98,7 +98,7 @@ def build_report(recording: Path, out: Path) -> Report:
     if series.imu_times_s.size:
         drawn.append((figures.orientation(series, out / "orientation.png"),
                       "Orientation (roll, pitch, yaw) over the run; dashed lines mark falls"))
-    curves = curves_of_recording(recording)
+    curves = curves_of_recording(recording) if complete else []  # a cut file lost its attachments
     if curves:
         drawn.append((figures.tuning_curves(curves, out / "tuning.png"),
                       "Tuning curves of the Gaussian encoders, from the spec the run used "

@@ -39,8 +39,9 @@ def recorded_rates(recording: Path, csv_name: str) -> dict[str, np.ndarray]:
     attachments = read_attachments(recording)
     key = f"csv/{csv_name}"
     if key not in attachments:
+        recorded = sorted(k for k in attachments if k.startswith("csv/"))
         raise UserError(f"{recording}: no {csv_name} recorded",
-                        hint=f"recorded CSV files: {sorted(k for k in attachments if k.startswith('csv/'))}")
+                        hint=f"recorded CSV files: {recorded}")
     rows = list(csv.DictReader(io.StringIO(attachments[key].decode("utf-8"))))
     columns = [name for name in rows[0] if name not in ("t", "Simulation_reset")] if rows else []
     return {name: np.array([float(row[name]) for row in rows]) for name in columns}

@@ -17,7 +17,7 @@ experiment:
     exploration current pushes the motor neurons apart. A fall resets the robot; the weights
     persist.
   timeout: 300
-  seed: 1
+  seed: 0
   environment:
     world:
       physics_step: 4

@@ -8,7 +8,7 @@ experiment:
     and pushes, with the dopamine neurons firing at the real rule's mean rate whatever the
     robot does.
   timeout: 300
-  seed: 1
+  seed: 0
   environment:
     world:
       physics_step: 4

@@ -11,7 +11,7 @@ experiment:
     The control for self_balancing.yaml: the same robot, network, transfer functions and
     pushes with plasticity off, so the equal initial weights never change.
   timeout: 300
-  seed: 1
+  seed: 0
   environment:
     world:
       physics_step: 4

@@ -8,7 +8,7 @@ experiment:
     and pushes, with the dopamine neurons playing back the real rule's recorded rates in 1 s
     blocks of shuffled order, so their statistics stay and their relation to the robot goes.
   timeout: 300
-  seed: 1
+  seed: 0
   environment:
     world:
       physics_step: 4

@@ -133,4 +133,4 @@ def test_the_shipped_layout_is_current_and_reads_recorded_topics(recording) -> N
     spiking = {spikes_topic(p["name"]) for p in read_manifest(recording)["populations"]}
     wanted = _layout_topics(json.loads(shipped.read_text())) | set(TOPICS)
     assert wanted <= recorded | spiking  # a population's spikes: in the periods it spiked
-    assert {"/scene", "/robot/imu", "/brain/sensory_main/spikes"} <= wanted
+    assert {"/scene", "/robot/imu", "/brain/pitch/spikes"} <= wanted

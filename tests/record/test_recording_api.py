@@ -13,7 +13,7 @@ import bibikit
 from bibikit.errors import UserError
 from tests.runtime.helpers import SPECS
 
-SELF_BALANCING = SPECS / "self_balancing" / "self_balancing.exc"
+SELF_BALANCING = SPECS / "self_balancing_gain" / "self_balancing_gain.exc"
 
 
 @pytest.fixture(scope="module")

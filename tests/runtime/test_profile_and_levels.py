@@ -13,7 +13,7 @@ from bibikit.record import read_manifest, read_messages, verify
 from bibikit.report.metrics import compute_metrics
 from tests.runtime.helpers import SPECS, run_spec
 
-SELF_BALANCING = SPECS / "self_balancing" / "self_balancing.exc"
+SELF_BALANCING = SPECS / "self_balancing_gain" / "self_balancing_gain.exc"
 
 
 def test_profile_breaks_the_wall_time_down_by_stage(tmp_path) -> None:

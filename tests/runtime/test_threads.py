@@ -21,7 +21,7 @@ from tests.runtime.helpers import SPECS, run_spec
 
 pytestmark = pytest.mark.nest
 
-SPEC = SPECS / "self_balancing" / "self_balancing_declarative.yaml"
+SPEC = SPECS / "self_balancing_gain" / "self_balancing_gain_declarative.yaml"
 
 
 def _run(out: Path, threads: int) -> str:
