@@ -1,69 +1,84 @@
-# The control for the seed experiment: self_balancing.yaml with plasticity off (A_plus and
-# A_minus 0, so the eligibility trace stays 0 and the initial weights never change). It keeps
-# falling; the learning run does not.
+# Control: self_balancing.yaml with plasticity off (A_plus = A_minus = 0: the eligibility
+# trace stays 0 and the equal initial weights never change). The frozen-weights scan runs it
+# with every initial weight multiplied by k (docs/self_balancing.md), e.g. k = 4:
+#   bibikit sweep self_balancing_frozen.yaml --seeds 0-9 --jobs 1 --out frozen_k4 \
+#     --set bibi.brain.projections.0.weight=40 --set bibi.brain.projections.1.weight=40 \
+#     --set bibi.brain.projections.2.weight=40
 bibikit: 2               # spec format (docs/spec.md)
 experiment:
   name: Self-balancing robot, plasticity off (control)
   description: >-
-    The control for the learning experiment: the same robot and 28-neuron network with
-    plasticity off, so the initial random weights never change. It keeps falling.
+    The control for self_balancing.yaml: the same robot, network, transfer functions and
+    pushes with plasticity off, so the equal initial weights never change.
   timeout: 300
-  seed: 1
+  seed: 0
   environment:
     world:
       physics_step: 4
-      walls: {half_extent: 2.0, height: 0.3}
     robot_poses:
       - {robot_id: robot, x: 0, y: 0, z: 0.04}
   events:
     fall: {robot_id: robot, angle: pitch, threshold: 0.5, reset: true, reset_tilt: 0.08}
-  success:                # the paper's claim, per seed (docs/self_balancing.md)
+    pushes:
+      - {at: 5.0, duration: 0.1, force: [2.0, 0.0, 0.0], link: top_mass, repeat: 10.0}
+  success:                # here: the control balances (then the experiment's claim fails)
     conditions:
-      - {metric: falls, first: 20, min: 2}          # it starts untrained
-      - {metric: falls, last: 30, max: 0}           # and ends balancing
-      - {metric: pitch_rms, last: 30, max: 0.0524}  # within 3 degrees
+      - {metric: falls, last: 60, max: 0}
+      - {metric: pitch_rms, last: 60, max: 0.0524}   # 3 degrees
 bibi:
   timestep: 20
   brain:
     resolution: 0.1
     populations:
-      - {name: sensory_main, model: parrot_neuron, size: 18}
-      - name: motor_main
+      - {name: pitch, model: parrot_neuron, size: 16}
+      - {name: pitch_rate, model: parrot_neuron, size: 6}
+      - {name: speed, model: parrot_neuron, size: 2}
+      - name: motor             # [0] pushes forward, [1] backward (drive.py)
         model: iaf_psc_alpha
-        size: 1
-        params: {C_m: 250.0, tau_m: 10.0, V_th: -55.0, t_ref: 2.0, I_e: 300.0}
-      - {name: dopamine_main, model: parrot_neuron, size: 1}
-      - {name: sensory_mult, model: parrot_neuron, size: 6}
-      - name: motor_mult
-        model: iaf_psc_alpha
-        size: 1
-        params: {C_m: 250.0, tau_m: 10.0, V_th: -55.0, t_ref: 2.0, I_e: 300.0}
-      - {name: dopamine_mult, model: parrot_neuron, size: 1}
+        size: 2
+        params: {C_m: 250.0, tau_m: 10.0, V_th: -55.0, t_ref: 2.0, I_e: 250.0}
+      - {name: dopamine, model: parrot_neuron, size: 2}
     volume_transmitters:
-      - {name: vt_main, source: dopamine_main}
-      - {name: vt_mult, source: dopamine_mult}
+      - {name: vt, source: dopamine}
     projections:
-      - name: main_plastic
-        source: sensory_main
-        target: motor_main
+      - name: pitch_motor
+        source: pitch
+        target: motor
         connector: {rule: all_to_all}
         synapse:
           model: stdp_dopamine_synapse
-          volume_transmitter: vt_main
-          params: {A_plus: 0.0, A_minus: 0.0, tau_plus: 20.0, tau_c: 300.0, tau_n: 100.0,
-                   b: 0.1, Wmin: 0.0, Wmax: 300.0}
-        weight: {uniform: {low: 8.0, high: 20.0}}
+          volume_transmitter: vt
+          params: {A_plus: 0.0, A_minus: 0.0, tau_plus: 20.0, tau_c: 60.0, tau_n: 20.0,
+                   b: 1.0, Wmin: 0.0, Wmax: 300.0}
+        weight: 10.0
         delay: 1.0
-      - name: mult_plastic
-        source: sensory_mult
-        target: motor_mult
+      - name: rate_motor
+        source: pitch_rate
+        target: motor
         connector: {rule: all_to_all}
         synapse:
           model: stdp_dopamine_synapse
-          volume_transmitter: vt_mult
-          params: {A_plus: 0.0, A_minus: 0.0, tau_plus: 20.0, tau_c: 300.0, tau_n: 100.0,
-                   b: 0.1, Wmin: 0.0, Wmax: 200.0}
-        weight: {uniform: {low: 5.0, high: 25.0}}
+          volume_transmitter: vt
+          params: {A_plus: 0.0, A_minus: 0.0, tau_plus: 20.0, tau_c: 60.0, tau_n: 20.0,
+                   b: 1.0, Wmin: 0.0, Wmax: 300.0}
+        weight: 10.0
+        delay: 1.0
+      - name: speed_motor
+        source: speed
+        target: motor
+        connector: {rule: all_to_all}
+        synapse:
+          model: stdp_dopamine_synapse
+          volume_transmitter: vt
+          params: {A_plus: 0.0, A_minus: 0.0, tau_plus: 20.0, tau_c: 60.0, tau_n: 20.0,
+                   b: 1.0, Wmin: 0.0, Wmax: 300.0}
+        weight: 10.0
+        delay: 1.0
+      - name: reciprocal        # each motor neuron inhibits the other
+        source: motor
+        target: motor
+        connector: {rule: all_to_all, allow_autapses: false}
+        weight: -200.0
         delay: 1.0
   bodies:
     - robot_id: robot
@@ -73,16 +88,25 @@ bibi:
         sensors:
           imu: {link: chassis, topic: /robot/imu,
                 noise: {orientation: 0.002, angular_velocity: 0.02}}
-          base_pose: {topic: /robot/pose}
         actuators:
           diff_drive: {topic: /robot/cmd_vel, left_joint: left_wheel_joint,
                        right_joint: right_wheel_joint, wheel_radius: 0.04,
                        wheel_separation: 0.18, max_torque: 0.1}
   transfer_functions:
-    - {kind: python, src: encode_error.py, priority: 2}
-    - {kind: python, src: dopamine.py, priority: 1}
+    - kind: signal
+      name: pitch_signal
+      terms: [{topic: /robot/imu, field: pitch, gain: 1.0}]
+    - kind: signal
+      name: pitch_rate_signal
+      terms: [{topic: /robot/imu, field: angular_velocity.y, gain: 1.0}]
+    - {kind: gaussian_encoder, name: encode_pitch, signal: pitch_signal, population: pitch,
+       range: [-0.6, 0.6], width: 1.0, peak_rate: 1000.0}
+    - {kind: gaussian_encoder, name: encode_pitch_rate, signal: pitch_rate_signal,
+       population: pitch_rate, range: [-3.0, 3.0], width: 1.0, peak_rate: 1000.0}
+    - {kind: python, src: encode_speed.py, priority: 3}
+    - {kind: python, src: dopamine.py, priority: 2}
+    - {kind: python, src: explore.py, priority: 1}
     - {kind: python, src: drive.py, priority: 0}
   recording:
-    voltages: [motor_main, motor_mult]
-    weights: [main_plastic, mult_plastic]
-    every: 5
+    weights: [pitch_motor, rate_motor, speed_motor]
+    every: 50
