@@ -23,6 +23,7 @@ from pathlib import Path
 
 import numpy as np
 
+from bibikit.errors import UserError
 from bibikit.record import read_manifest
 from bibikit.report.metrics import metric_value
 from bibikit.report.series import RunSeries, load_series
@@ -102,8 +103,11 @@ def weight_fraction(series: RunSeries, bounds: dict[str, float]) -> float | None
 def sweep_rows(folder: Path, *, motor: str | None = None,
                bounds: dict[str, float] | None = None) -> list[SeedRow]:
     """One row per recording of a sweep folder, sorted by seed."""
+    recordings = sorted(folder.glob("*.mcap"))
+    if not recordings:
+        raise UserError(f"{folder}: no .mcap recordings", hint="a bibikit sweep --out folder")
     rows = []
-    for path in sorted(folder.glob("*.mcap")):
+    for path in recordings:
         series = load_series(path)
         rows.append(SeedRow(
             seed=int(read_manifest(path)["seed"]),
@@ -219,4 +223,7 @@ def main(argv: Sequence[str] | None = None) -> None:
 
 
 if __name__ == "__main__":
-    main()
+    try:
+        main()
+    except UserError as error:  # a message, never a traceback
+        raise SystemExit(error.render()) from None

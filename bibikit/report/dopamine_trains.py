@@ -113,4 +113,7 @@ def main(argv: Sequence[str] | None = None) -> None:
 
 
 if __name__ == "__main__":
-    main()
+    try:
+        main()
+    except UserError as error:  # a message, never a traceback
+        raise SystemExit(error.render()) from None
