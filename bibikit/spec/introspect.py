@@ -47,7 +47,9 @@ def _members(tp: Any) -> list[Any]:
 
 
 def _is_model(tp: Any) -> bool:
-    return isinstance(tp, type) and issubclass(tp, BaseModel) and tp is not NeuronRef
+    # the MRO, not issubclass: pydantic's metaclass is an ABCMeta, whose first subclass check
+    # of each type costs ~40 us (its caches), and a spec's reading asks of ~150 annotations
+    return isinstance(tp, type) and BaseModel in tp.__mro__ and tp is not NeuronRef
 
 
 def shape_of(annotation: Any) -> Shape:

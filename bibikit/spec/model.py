@@ -10,9 +10,7 @@ time (``timeout``, events), SI elsewhere (m, rad, N, N·m); neuron and synapse p
 NEST's names and units. Every model forbids unknown keys, so a typo is an error.
 """
 
-from __future__ import annotations
-
-from typing import Literal
+from typing import Literal, Self
 
 from pydantic import Field, model_validator
 
@@ -160,7 +158,7 @@ class Shape(Node):
     collide: bool = Field(True, description="Also a collision shape [true].")
 
     @model_validator(mode="after")
-    def _sizes(self) -> Shape:
+    def _sizes(self) -> Self:
         if len(self.size) != _SIZES[self.geometry]:
             raise ValueError(f"a {self.geometry} takes {_SIZES[self.geometry]} size value(s), "
                              f"got {len(self.size)}")
@@ -311,7 +309,7 @@ class Condition(Node):
     max: float | None = Field(None, description="Highest passing value.")
 
     @model_validator(mode="after")
-    def _window_and_bounds(self) -> Condition:
+    def _window_and_bounds(self) -> Self:
         if self.first is not None and self.last is not None:
             raise ValueError("give one window, 'first' or 'last', not both")
         if self.min is None and self.max is None:

@@ -1,9 +1,8 @@
 """The bodies part of the model: the NRP bodyModel and the robot bibikit loads, with its
 sensors and actuators."""
 
-from __future__ import annotations
-
 import math
+from typing import Self
 
 from pydantic import Field, field_validator, model_validator
 
@@ -95,11 +94,11 @@ class Laser(Node):
     xyz: Vector3 = Field((0.0, 0.0, 0.0), description="Position in the link frame (m).")
     rpy: Vector3 = Field((0.0, 0.0, 0.0), description="Roll, pitch, yaw in the link (rad).")
     aliases: list[str] = Field(
-        default_factory=list, description="More topics the same scans are published on "
+        default=[], description="More topics the same scans are published on "
         "(an older NRP's name of the topic, which its experiments subscribe to) [none].")
 
     @model_validator(mode="after")
-    def _ranges(self) -> Laser:
+    def _ranges(self) -> Self:
         if self.max_angle < self.min_angle:
             raise ValueError(f"max_angle {self.max_angle} is below min_angle {self.min_angle}")
         if self.range_max <= self.range_min:
@@ -126,7 +125,7 @@ class Sensors(Node):
     odometry: Odometry | None = None
     camera: Camera | None = None
     cameras: list[Camera] = Field(
-        default_factory=list, description="More cameras (the iCub's two eyes), each with a "
+        default=[], description="More cameras (the iCub's two eyes), each with a "
         "name and topic of its own [none].")
     laser: Laser | None = None
 
@@ -194,7 +193,7 @@ class JointPositionActuator(JointActuator):
 
     max_velocity: Positive = Field(description="Speed limit on the way to a target (rad/s).")
     initial_positions: dict[str, float] = Field(
-        default_factory=dict, description="Where joints start and what they hold until the "
+        default={}, description="Where joints start and what they hold until the "
         "first command, and after a reset (rad), by joint name [0].")
 
 
@@ -234,7 +233,7 @@ class Robot(Node):
     sensors: Sensors = Field(default_factory=Sensors)
     actuators: Actuators = Field(default_factory=Actuators)
     joint_pairs: list[JointPair] = Field(
-        default_factory=list, description="Virtual joints: the mean and difference of two "
+        default=[], description="Virtual joints: the mean and difference of two "
         "joints [none].")
 
     def virtual_joints(self) -> list[str]:

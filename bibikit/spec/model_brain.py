@@ -1,8 +1,6 @@
 """The brain part of the model: the NRP brain script's selectors and the declarative brain
 (populations, volume transmitters, projections with their connectors, weights and delays)."""
 
-from __future__ import annotations
-
 import re
 from typing import Annotated, Any, Literal
 

@@ -11,8 +11,6 @@ experiment's name, description and timeout (``SimulationName``, ``SimulationDesc
 ``SimulationTimeout``) are the ``experiment`` part's; ``recording`` is bibikit's own.
 """
 
-from __future__ import annotations
-
 from typing import Any, Literal
 
 from pydantic import Field

@@ -1,8 +1,6 @@
 """The transfer-function part of the model: NRP Python TFs, the 2018-06 XML TFs kept verbatim,
 and bibikit's declarative TFs."""
 
-from __future__ import annotations
-
 import math
 from typing import Annotated, Any, Literal
 

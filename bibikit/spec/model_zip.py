@@ -9,8 +9,6 @@ no two members of one name. The model file is the one ``model.config`` names (``
 the only URDF, SDF or MJCF file.
 """
 
-from __future__ import annotations
-
 import io
 import stat
 import zipfile

@@ -1,7 +1,5 @@
 """The base of every spec node and the value types the model shares."""
 
-from __future__ import annotations
-
 from typing import Annotated
 
 from pydantic import BaseModel, ConfigDict, Field
