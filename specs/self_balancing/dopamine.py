@@ -14,8 +14,11 @@
 # times the exploration level squared, keeps the mean a little below b: an activity-
 # proportional decay of the common mode of the weights, which no push explores. Every
 # period's rate goes to dopamine_rates.csv (the constant- and shuffled-dopamine controls are
-# made from it).
+# made from it). The fit is numpy vectors; its sums are running sums (cumsum), which add in the
+# order a Python loop does, so the fit is the loop's to the bit.
 import math
+
+import numpy as np
 TAU_S = 0.1  # s
 K_V = 0.1  # rad per m/s: the robot should lean against its speed to slow down
 D0 = 500.0  # Hz per dopamine neuron at zero prediction error
@@ -26,7 +29,7 @@ ETA = 0.02  # critic learning rate
 RESET_JUMP = 0.15  # rad
 HOPELESS = 0.3  # rad
 SATURATED = 1.45  # m/s
-CRITIC = []  # module state: the fit survives robot resets
+CRITIC = []  # module state, the fit's weights (one array): it survives robot resets
 
 
 def tuning(value, size, span):
@@ -40,18 +43,17 @@ def curves(pitch, rate, speed):
     return tuning(pitch, 16, 0.6), tuning(rate, 6, 3.0), [max(0.0, v), max(0.0, -v)]
 
 
-def state_features(pitch, rate, speed):
-    p, r, v = curves(pitch, rate, speed)
-    return [1.0] + p + r + v + [a * b for a in p for b in r]
+def state_features(p, r, v):
+    return np.concatenate(([1.0], p, r, v, np.outer(p, r).ravel()))
 
 
-def predict_and_learn(features, reward):
+def predict_and_learn(f, reward):
     if not CRITIC:
-        CRITIC.extend([0.0] * len(features))
-    delta = reward - sum(w * f for w, f in zip(CRITIC, features))
-    step = ETA * delta / (sum(f * f for f in features) + 1e-6)
-    for i, f in enumerate(features):
-        CRITIC[i] += step * f
+        CRITIC.append(np.zeros(len(f)))
+    w = CRITIC[0]
+    delta = reward - float(np.cumsum(w * f)[-1])
+    step = ETA * delta / (float(np.cumsum(f * f)[-1]) + 1e-6)
+    CRITIC[0] = w + step * f
     return delta
 
 
@@ -70,12 +72,12 @@ def dopamine(t, imu, speed_command, exploration, previous, dopamine, rates):
         pitch, rate, speed = reading.pitch, reading.angular_velocity.y, speed_command.value
         s = pitch + TAU_S * rate + K_V * speed
         last = previous.value
+        p, r, v = curves(pitch, rate, speed)
         if (last is not None and abs(pitch - last[0]) < RESET_JUMP and abs(pitch) < HOPELESS
                 and abs(speed) < SATURATED):
-            now = sum(curves(pitch, rate, speed), [])
-            delta = predict_and_learn(last[2] + now, abs(last[1]) - abs(s))
+            delta = predict_and_learn(np.concatenate((last[2], p, r, v)), abs(last[1]) - abs(s))
             z = max(-CLIP, min(CLIP, delta / SCALE))
-        previous.value = (pitch, s, state_features(pitch, rate, speed))
+        previous.value = (pitch, s, state_features(p, r, v))
     level = max(0.0, D0 * (1.0 + z / CLIP) - COST_HZ * exploration.value**2)
     dopamine.rate = level
     rates.record_entry(t, level)
