@@ -1,6 +1,6 @@
 """The learning criteria over sweeps: a learning experiment against its controls and the PD
-baseline, each seed judged on the same windows (issue 11's 300 s criterion by default, issue
-22's hour criterion with ``--late 1800 --max-pinned 0.1 --min-motor-hz 5``).
+baseline, each seed judged on the same windows (the 300 s criterion by default, the hour
+criterion with ``--late 1800 --max-pinned 0.1 --min-motor-hz 5``; docs/self_balancing.md).
 
 - the experiment passes a seed with >= 2 falls in the first 20 s, 0 falls in the last
   ``late`` seconds and a pitch RMS over them of at most 2x the PD baseline's (same pushes,

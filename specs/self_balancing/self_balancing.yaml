@@ -27,7 +27,7 @@ experiment:
     fall: {robot_id: robot, angle: pitch, threshold: 0.5, reset: true, reset_tilt: 0.08}
     pushes:
       - {at: 5.0, duration: 0.1, force: [2.0, 0.0, 0.0], link: top_mass, repeat: 10.0}
-  success:                # issue 11's criterion (docs/self_balancing.md), per seed
+  success:                # the 300 s criterion (docs/self_balancing.md), per seed
     conditions:
       - {metric: falls, first: 20, min: 2}           # it starts untrained
       - {metric: falls, last: 60, max: 0}            # it ends balancing, through the pushes

@@ -25,7 +25,7 @@ experiment:
       - {robot_id: robot, x: 0, y: 0, z: 0.04}
   events:
     fall: {robot_id: robot, angle: pitch, threshold: 0.5, reset: true, reset_tilt: 0.08}
-  success:                # issue 11's criterion (docs/self_balancing.md), per seed
+  success:                # the 300 s criterion (docs/self_balancing.md), per seed
     conditions:
       - {metric: falls, first: 20, min: 2}           # it starts untrained
       - {metric: falls, last: 60, max: 0}            # it ends balancing
