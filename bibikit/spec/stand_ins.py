@@ -18,6 +18,8 @@ these).
 
 from __future__ import annotations
 
+import copy
+import functools
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Literal
@@ -197,12 +199,20 @@ def missing_message(ref: str, kind: Literal["robot", "world"]) -> tuple[str, str
     return f"bibikit's model library has no stand-in for the NRP {kind} '{ref}'{named}", hint
 
 
+@functools.cache
+def _library_yaml(path: Path) -> Any:
+    """A library file's content, read once a process (bibikit's own files, which a run and
+    its checks each read): PyYAML's C safe loader where it has one."""
+    import yaml
+
+    loader = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+    return yaml.load(path.read_text(encoding="utf-8"), Loader=loader)  # noqa: S506 (safe)
+
+
 def stand_in_data(found: StandIn) -> dict[str, Any]:
     """The stand-in's mapping (``robot`` or ``world``) as its file holds it; a robot's
     ``model`` is made a library reference (``clearpath_husky/husky.urdf``)."""
-    import yaml
-
-    data = yaml.safe_load(found.path.read_text(encoding="utf-8"))
+    data = copy.deepcopy(_library_yaml(found.path))
     if not isinstance(data, dict) or not isinstance(data.get(found.kind), dict):
         raise UserError(f"{found.library_name} holds no '{found.kind}:' mapping")
     content: dict[str, Any] = data[found.kind]
