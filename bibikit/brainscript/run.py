@@ -22,10 +22,10 @@ from bibikit.sandbox import (
     Facade,
     Lazy,
     LimitExceeded,
-    PolicyError,
     Refused,
     Sandbox,
     failing_line,
+    located_call,
 )
 from bibikit.sandbox.facades import library_modules, numpy_module
 
@@ -113,28 +113,13 @@ def _refused(message: str) -> types.ModuleType:
 def execute(source: str, filename: str, namespace: dict[str, Any], sandbox: Sandbox) -> None:
     """Run ``source`` in ``namespace`` within the sandbox's load budget; a failure becomes a
     BrainScriptError naming the script's line (KeyboardInterrupt passes through)."""
-    try:
-        code = sandbox.compile(source, filename)
-    except SyntaxError as error:
-        raise BrainScriptError(f"{filename}:{error.lineno}: syntax error: {error.msg}") from None
-    except PolicyError as error:
-        raise BrainScriptError(str(error), hint=TRUST_HINT) from None
-    try:
-        sandbox.run(code, namespace)
-    except KeyboardInterrupt:
-        raise
-    except BaseException as error:  # noqa: BLE001  (SystemExit too: it is the script's)
-        raise located(error, filename) from None
+    sandbox.load(source, filename, namespace, fail=BrainScriptError,
+                 locate=partial(located, filename=filename))
 
 
 def call(function: Callable[[], Any], filename: str, sandbox: Sandbox) -> Any:
     """Call a function the script defined (``create_brain``), locating its errors."""
-    try:
-        return sandbox.call_at_load(function)
-    except KeyboardInterrupt:
-        raise
-    except BaseException as error:  # noqa: BLE001
-        raise located(error, filename) from None
+    return located_call(partial(located, filename=filename), sandbox.call_at_load, function)
 
 
 def located(error: BaseException, filename: str) -> BrainScriptError:

@@ -4,10 +4,18 @@ file and line (a traceback only with ``--debug``), in the run's sandbox."""
 from __future__ import annotations
 
 from collections.abc import Callable
+from functools import partial
 from typing import Any
 
 from bibikit.errors import UserError
-from bibikit.sandbox import TRUST_HINT, LimitExceeded, PolicyError, Refused, Sandbox, failing_line
+from bibikit.sandbox import (
+    TRUST_HINT,
+    LimitExceeded,
+    Refused,
+    Sandbox,
+    failing_line,
+    located_call,
+)
 
 
 class ScriptError(UserError):
@@ -32,18 +40,9 @@ def located(error: BaseException, filename: str, doing: str) -> ScriptError:
 def run_file(sandbox: Sandbox, source: str, filename: str, namespace: dict[str, Any],
              extra_imports: tuple[str, ...] = ()) -> None:
     """Compile and run a file's top level in ``namespace`` (within the load budget)."""
-    try:
-        code = sandbox.compile(source, filename, extra_imports)
-    except SyntaxError as error:
-        raise ScriptError(f"{filename}:{error.lineno}: syntax error: {error.msg}") from None
-    except PolicyError as error:
-        raise ScriptError(str(error), hint=TRUST_HINT) from None
-    try:
-        sandbox.run(code, namespace)
-    except KeyboardInterrupt:
-        raise
-    except BaseException as error:  # noqa: BLE001 (the spec's error, reported at its line)
-        raise located(error, filename, "while loading") from None
+    sandbox.load(source, filename, namespace, fail=ScriptError,
+                 locate=partial(located, filename=filename, doing="while loading"),
+                 extra_imports=extra_imports)
 
 
 def call(sandbox: Sandbox, function: Callable[..., Any], filename: str, doing: str,
@@ -51,9 +50,5 @@ def call(sandbox: Sandbox, function: Callable[..., Any], filename: str, doing: s
     """Call something the file defined, within the call budget (``at_load``: the load
     budget, for a one-off build such as an engine's ``initialize``)."""
     run = sandbox.call_at_load if at_load else sandbox.call
-    try:
-        return run(function, *args, **kwargs)
-    except KeyboardInterrupt:
-        raise
-    except BaseException as error:  # noqa: BLE001
-        raise located(error, filename, doing) from None
+    return located_call(partial(located, filename=filename, doing=doing), run, function,
+                        *args, **kwargs)

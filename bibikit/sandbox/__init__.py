@@ -19,14 +19,15 @@ from importlib import import_module
 from typing import TYPE_CHECKING, Any
 
 if TYPE_CHECKING:
-    from bibikit.sandbox.execution import Sandbox, failing_line
+    from bibikit.sandbox.execution import Sandbox, failing_line, located_call
     from bibikit.sandbox.imports import Lazy
     from bibikit.sandbox.limits import LimitExceeded, Limits
     from bibikit.sandbox.modules import Facade, Refused
     from bibikit.sandbox.policy import TRUST_HINT, PolicyError, Problem, check
 
 _MODULES = {
-    "Sandbox": "execution", "failing_line": "execution", "Lazy": "imports",
+    "Sandbox": "execution", "failing_line": "execution", "located_call": "execution",
+    "Lazy": "imports",
     "LimitExceeded": "limits", "Limits": "limits", "Facade": "modules", "Refused": "modules",
     "TRUST_HINT": "policy", "PolicyError": "policy", "Problem": "policy", "check": "policy",
 }

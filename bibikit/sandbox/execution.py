@@ -19,7 +19,7 @@ from typing import Any
 from bibikit.sandbox.guards import restricted_builtins, star_importer
 from bibikit.sandbox.imports import Importer
 from bibikit.sandbox.limits import CallGuard, Limits
-from bibikit.sandbox.policy import compile_restricted
+from bibikit.sandbox.policy import TRUST_HINT, PolicyError, compile_restricted
 
 
 class Sandbox:
@@ -96,6 +96,21 @@ class Sandbox:
             namespace["_import_star_"] = star_importer(namespace, import_)
         return namespace
 
+    def load(self, source: str, filename: str, namespace: dict[str, Any], *,
+             fail: Callable[..., BaseException], locate: Callable[[BaseException], BaseException],
+             extra_imports: tuple[str, ...] = ()) -> None:
+        """Compile ``source`` and run its top level in ``namespace`` (within the load budget),
+        for a runner whose errors name the file: a syntax error or the policy's refusal is
+        raised as ``fail(message[, hint=...])``, a failure of the running code as
+        ``locate(failure)`` (see :func:`located_call`)."""
+        try:
+            code = self.compile(source, filename, extra_imports)
+        except SyntaxError as error:
+            raise fail(f"{filename}:{error.lineno}: syntax error: {error.msg}") from None
+        except PolicyError as error:
+            raise fail(str(error), hint=TRUST_HINT) from None
+        located_call(locate, self.run, code, namespace)
+
     def begin(self) -> None:
         """The run has been built: from now on memory growth counts against the limit."""
         self.guard.rebase()
@@ -116,6 +131,19 @@ class Sandbox:
     def describe(self) -> dict[str, Any]:
         """What the manifest records: restricted or not, and the limits."""
         return {"restricted": self.restricted, "limits": self.limits.to_dict()}
+
+
+def located_call(locate: Callable[[BaseException], BaseException],
+                 function: Callable[..., Any], *args: Any, **kwargs: Any) -> Any:
+    """``function(*args, **kwargs)``, whatever the spec's code it runs raises (SystemExit too:
+    it is the code's) raised as ``locate(error)``, which names the file and line;
+    KeyboardInterrupt passes through, as it is the user's."""
+    try:
+        return function(*args, **kwargs)
+    except KeyboardInterrupt:
+        raise
+    except BaseException as error:  # noqa: BLE001
+        raise locate(error) from None
 
 
 def failing_line(error: BaseException, filename: str, default: int = 0) -> int:
