@@ -232,6 +232,11 @@ def _table(rows: list[SeedRow], verdict: str, judge: object, late_s: float) -> l
     return lines
 
 
+def _folder_data(folder: Path, rows: list[SeedRow], **values: object) -> dict[str, object]:
+    """A sweep folder's part of the JSON: its name, ``values`` (its verdict), each seed's row."""
+    return {"folder": folder.name, **values, "seeds": [_row_dict(row) for row in rows]}
+
+
 def _row_dict(row: SeedRow) -> dict[str, object]:
     values = asdict(row)
     if math.isnan(row.metrics.pitch_rms_late):
@@ -262,8 +267,7 @@ def report(experiment: Path | None, controls: dict[str, Path], baseline: Path | 
     if baseline is not None:
         rows = sweep_rows(baseline, late_s=late)
         baseline_rms = float(np.mean([row.metrics.pitch_rms_late for row in rows]))
-        data["baseline"] = {"folder": baseline.name, "pitch_rms_late_mean": baseline_rms,
-                            "seeds": [_row_dict(row) for row in rows]}
+        data["baseline"] = _folder_data(baseline, rows, pitch_rms_late_mean=baseline_rms)
         text += [f"PD baseline ({baseline.name}): pitch RMS over the last {late:g} s, mean of "
                  f"{len(rows)} seeds: {math.degrees(baseline_rms):.3f} deg; the experiment must "
                  f"stay within {BASELINE_FACTOR:g}x = "
@@ -271,8 +275,7 @@ def report(experiment: Path | None, controls: dict[str, Path], baseline: Path | 
     if experiment is not None:
         rows = sweep_rows(experiment, motor=motor, bounds=bounds, late_s=late)
         passed = sum(row_passes(row, baseline_rms, criteria) for row in rows)
-        data["experiment"] = {"folder": experiment.name, "passed": passed,
-                              "seeds": [_row_dict(row) for row in rows]}
+        data["experiment"] = _folder_data(experiment, rows, passed=passed)
         text += [f"**Experiment ({experiment.name}): {passed}/{len(rows)} seeds pass** "
                  f"(>= {MIN_EARLY_FALLS} falls in the first {EARLY_S:g} s, none in the last "
                  f"{late:g} s, pitch RMS there within {BASELINE_FACTOR:g}x the PD's"
@@ -287,9 +290,8 @@ def report(experiment: Path | None, controls: dict[str, Path], baseline: Path | 
         for name, folder in folders.items():
             rows = sweep_rows(folder, motor=motor, bounds=bounds, late_s=late)
             count = sum(judge(row) for row in rows)
-            data[key][name] = {"folder": folder.name,  # type: ignore[index]
-                               "failed" if key == "controls" else "passed": count,
-                               "seeds": [_row_dict(row) for row in rows]}
+            data[key][name] = _folder_data(  # type: ignore[index]
+                folder, rows, **{"failed" if key == "controls" else "passed": count})
             kind = "Control" if key == "controls" else "Trained weights, frozen"
             text += [f"**{kind} {name} ({folder.name}): {verdict[:-1]}s on {count}/{len(rows)} "
                      f"seeds.**", ""]
