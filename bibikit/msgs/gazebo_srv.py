@@ -17,14 +17,20 @@ from bibikit.msgs.std import ColorRGBA, Header
 
 
 @dataclass
+class StatusResponse:
+    """What most services answer: whether the call worked and, if not, why."""
+
+    success: bool = False
+    status_message: str = ""
+
+
+@dataclass
 class SetModelStateRequest:
     model_state: ModelState = field(default_factory=ModelState)
 
 
-@dataclass
-class SetModelStateResponse:
-    success: bool = False
-    status_message: str = ""
+class SetModelStateResponse(StatusResponse):
+    pass
 
 
 @dataclass
@@ -57,10 +63,8 @@ class SpawnEntityRequest:
     reference_frame: str = ""
 
 
-@dataclass
-class SpawnEntityResponse:
-    success: bool = False
-    status_message: str = ""
+class SpawnEntityResponse(StatusResponse):
+    pass
 
 
 @dataclass
@@ -74,10 +78,8 @@ class SpawnModelRequest:
     reference_frame: str = ""
 
 
-@dataclass
-class SpawnModelResponse:
-    success: bool = False
-    status_message: str = ""
+class SpawnModelResponse(StatusResponse):
+    pass
 
 
 @dataclass
@@ -85,10 +87,8 @@ class DeleteModelRequest:
     model_name: str = ""
 
 
-@dataclass
-class DeleteModelResponse:
-    success: bool = False
-    status_message: str = ""
+class DeleteModelResponse(StatusResponse):
+    pass
 
 
 @dataclass
@@ -106,10 +106,8 @@ class ApplyBodyWrenchRequest:
     duration: Duration = field(default_factory=Duration)
 
 
-@dataclass
-class ApplyBodyWrenchResponse:
-    success: bool = False
-    status_message: str = ""
+class ApplyBodyWrenchResponse(StatusResponse):
+    pass
 
 
 @dataclass
@@ -124,10 +122,8 @@ class SetVisualPropertiesRequest:
     property_value: str = ""
 
 
-@dataclass
-class SetVisualPropertiesResponse:
-    success: bool = False
-    status_message: str = ""
+class SetVisualPropertiesResponse(StatusResponse):
+    pass
 
 
 @dataclass
@@ -153,10 +149,8 @@ class SetLightPropertiesRequest:
     attenuation_quadratic: float = 0.0
 
 
-@dataclass
-class SetLightPropertiesResponse:
-    success: bool = False
-    status_message: str = ""
+class SetLightPropertiesResponse(StatusResponse):
+    pass
 
 
 @dataclass
