@@ -157,38 +157,42 @@ _AEIF: dict[str, Param] = {
 }
 """The adaptive exponential models' own parameters (NEST's aeif_cond_* defaults)."""
 
-NEURON_MODELS: dict[str, ModelInfo] = {
-    "iaf_psc_alpha": ModelInfo(
+_COND_ALPHA: dict[str, Param] = {
+    "tau_syn_ex": _p(0.2, "ms", "excitatory conductance rise time (alpha)", True),
+    "tau_syn_in": _p(2.0, "ms", "inhibitory conductance rise time (alpha)", True),
+}
+"""The alpha-shaped conductances' time constants, in place of :data:`_COND_EXP`'s decay times."""
+
+
+def _by_name(*models: ModelInfo) -> dict[str, ModelInfo]:
+    """A table of models keyed by their NEST names, so each name is written once."""
+    return {info.name: info for info in models}
+
+
+NEURON_MODELS: dict[str, ModelInfo] = _by_name(
+    ModelInfo(
         "iaf_psc_alpha",
         "neuron",
         {**_IAF_COMMON, **_PSC_SYN, "V_min": _p(-math.inf, "mV", "lower bound of V_m")},
         "leaky integrate-and-fire, alpha-shaped current synapses, exact integration",
         voltage="relative",
     ),
-    "iaf_psc_exp": ModelInfo(
+    ModelInfo(
         "iaf_psc_exp",
         "neuron",
         {**_IAF_COMMON, **_PSC_SYN},
         "leaky integrate-and-fire, exponential current synapses, exact integration",
         voltage="relative",
     ),
-    "iaf_cond_alpha": ModelInfo(
+    ModelInfo(
         "iaf_cond_alpha",
         "neuron",
-        {
-            **_IAF_COMMON,
-            "V_reset": _p(-60.0, "mV", "potential after a spike"),
-            "g_L": _p(16.6667, "nS", "leak conductance", True),
-            "E_ex": _p(0.0, "mV", "excitatory reversal potential"),
-            "E_in": _p(-85.0, "mV", "inhibitory reversal potential"),
-            "tau_syn_ex": _p(0.2, "ms", "excitatory conductance rise time (alpha)", True),
-            "tau_syn_in": _p(2.0, "ms", "inhibitory conductance rise time (alpha)", True),
-        },
+        {**_IAF_COMMON, **_COND_EXP, **_COND_ALPHA},
         "leaky integrate-and-fire, alpha-shaped conductances (PyNN IF_cond_alpha)",
         inputs="conductance",
         integrator="gsl",
     ),
-    "parrot_neuron": ModelInfo(
+    ModelInfo(
         "parrot_neuron",
         "neuron",
         {"tau_minus": _TAU_MINUS},
@@ -197,7 +201,7 @@ NEURON_MODELS: dict[str, ModelInfo] = {
         voltage="none",
         integrator="none",
     ),
-    "iaf_cond_exp": ModelInfo(
+    ModelInfo(
         "iaf_cond_exp",
         "neuron",
         {**_IAF_COMMON, **_COND_EXP},
@@ -205,39 +209,29 @@ NEURON_MODELS: dict[str, ModelInfo] = {
         inputs="conductance",
         integrator="gsl",
     ),
-    "aeif_cond_exp": ModelInfo(
+    ModelInfo(
         "aeif_cond_exp",
         "neuron",
-        {
-            **_IAF_COMMON,
-            **_COND_EXP,
-            **_AEIF,
-        },
+        {**_IAF_COMMON, **_COND_EXP, **_AEIF},
         "adaptive exponential integrate-and-fire, exponential conductances "
         "(PyNN EIF_cond_exp_isfa_ista)",
         inputs="conductance",
         integrator="gsl",
     ),
-    "aeif_cond_alpha": ModelInfo(
+    ModelInfo(
         "aeif_cond_alpha",
         "neuron",
-        {
-            **_IAF_COMMON,
-            **_COND_EXP,
-            "tau_syn_ex": _p(0.2, "ms", "excitatory conductance rise time (alpha)", True),
-            "tau_syn_in": _p(2.0, "ms", "inhibitory conductance rise time (alpha)", True),
-            **_AEIF,
-        },
+        {**_IAF_COMMON, **_COND_EXP, **_COND_ALPHA, **_AEIF},
         "adaptive exponential integrate-and-fire, alpha-shaped conductances "
         "(PyNN EIF_cond_alpha_isfa_ista)",
         inputs="conductance",
         integrator="gsl",
     ),
-}
+)
 
-SYNAPSE_MODELS: dict[str, ModelInfo] = {
-    "static_synapse": ModelInfo("static_synapse", "synapse", {}, "fixed weight and delay"),
-    "stdp_synapse": ModelInfo(
+SYNAPSE_MODELS: dict[str, ModelInfo] = _by_name(
+    ModelInfo("static_synapse", "synapse", {}, "fixed weight and delay"),
+    ModelInfo(
         "stdp_synapse",
         "synapse",
         {
@@ -251,7 +245,7 @@ SYNAPSE_MODELS: dict[str, ModelInfo] = {
         "all-to-all pair STDP, multiplicative/additive by mu (Guetig et al. 2003)",
         plasticity="stdp",
     ),
-    "stdp_dopamine_synapse": ModelInfo(
+    ModelInfo(
         "stdp_dopamine_synapse",
         "synapse",
         {
@@ -267,7 +261,7 @@ SYNAPSE_MODELS: dict[str, ModelInfo] = {
         "dopamine-modulated STDP (Potjans, Morrison & Diesmann 2010), needs a volume_transmitter",
         plasticity="dopamine",
     ),
-    "tsodyks_synapse": ModelInfo(
+    ModelInfo(
         "tsodyks_synapse",
         "synapse",
         {
@@ -284,16 +278,16 @@ SYNAPSE_MODELS: dict[str, ModelInfo] = {
         "TsodyksMarkramSynapse)",
         plasticity="short_term",
     ),
-}
+)
 
-DEVICE_MODELS: dict[str, ModelInfo] = {
-    "volume_transmitter": ModelInfo(
+DEVICE_MODELS: dict[str, ModelInfo] = _by_name(
+    ModelInfo(
         "volume_transmitter",
         "device",
         {"deliver_interval": _p(1.0, "min-delay steps", "dopamine delivery interval", True)},
         "collects dopamine spikes and delivers them to stdp_dopamine_synapse connections",
     ),
-}
+)
 
 _TABLES: dict[ModelKind, dict[str, ModelInfo]] = {
     "neuron": NEURON_MODELS,
