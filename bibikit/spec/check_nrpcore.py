@@ -141,10 +141,6 @@ class NrpCoreChecks(Reporter):
     def world_model(self, path: PathKey, ref: str) -> None:
         """A py_sim world file: a robot model whose meshes come with it, beside the config or
         (as NRP-core's Bullet interface searches it too) in the installed pybullet_data."""
-        from lxml import etree
-
-        from bibikit.spec.robot_files import read_robot
-
         if support.pybullet_data_world(self.ctx.root, ref) is not None:
             self.warn(path, f"world file '{ref}' is not beside the config: bibikit runs "
                       f"pybullet_data's {ref}, as pybullet finds it on NRP-core's search path")
@@ -152,10 +148,8 @@ class NrpCoreChecks(Reporter):
         found = self.file(path, ref, "world file", True)
         if found is None:
             return
-        try:
-            robot = read_robot(read_capped(found))
-        except (etree.XMLSyntaxError, ReadFailure) as error:
-            self.error(path, f"world file '{ref}' is not valid XML: {error}")
+        robot = self.read_model(path, found, f"world file '{ref}'")
+        if robot is None:
             return
         for mesh in robot.meshes:
             self.mesh(path, found, self.ctx.root, mesh, self.ctx.add_file)  # type: ignore[attr-defined]

@@ -14,6 +14,7 @@ from bibikit.spec.sourcemap import PathKey, dotted
 
 if TYPE_CHECKING:
     from bibikit.spec.loader import _Context
+    from bibikit.spec.robot_files import RobotFile
 
 
 class Reporter:
@@ -93,6 +94,24 @@ class Reporter:
                 self.error(path, str(failure))
                 return None
         return resolved.path
+
+    def read_model(self, path: PathKey, model_path: Path, what: str) -> RobotFile | None:
+        """The links, joints and meshes of the model file ``model_path`` (``what``: how the
+        messages name it), or None after an error: not XML, an overlay that cannot be
+        assembled, or one whose base is not installed."""
+        from lxml import etree
+
+        from bibikit.spec.robot_files import ModelUnavailable, OverlayError, read_robot
+
+        try:
+            return read_robot(read_capped(model_path))
+        except (etree.XMLSyntaxError, ReadFailure) as error:
+            self.error(path, f"{what} is not valid XML: {error}")
+        except OverlayError as error:
+            self.error(path, f"{what}: {error}")
+        except ModelUnavailable as error:
+            self.error(path, f"{what}: {error.message}", error.hint)
+        return None
 
     def unsupported_file(
         self, path: PathKey, ref: str, what: str, why: str, hint: str | None = None

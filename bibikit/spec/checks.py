@@ -213,25 +213,12 @@ class _Checks(BrainChecks, TransferFunctionChecks, MachineChecks, NrpCoreChecks)
         """Check the links and joints the robot names exist; collect its meshes (which must
         stay inside ``root``, the spec folder or the library robot's folder, or be files of
         the installed pybullet_data)."""
-        from lxml import etree
-
-        from bibikit.spec.robot_files import ModelUnavailable, OverlayError, read_robot
-
         model_ref = path + ("robot", "model")
         if model_path.suffix.lower() == ".zip":
             self.zipped_robot(path, robot_id, robot, model_path)
             return
-        try:
-            found = read_robot(read_capped(model_path))
-        except (etree.XMLSyntaxError, ReadFailure) as error:
-            self.error(model_ref, f"robot model '{model_path.name}' is not valid XML: {error}")
-            return
-        except OverlayError as error:
-            self.error(model_ref, f"robot model '{model_path.name}': {error}")
-            return
-        except ModelUnavailable as error:
-            self.error(model_ref, f"robot model '{model_path.name}': {error.message}",
-                       error.hint)
+        found = self.read_model(model_ref, model_path, f"robot model '{model_path.name}'")
+        if found is None:
             return
         self.parts_exist(path, robot, model_path.name, found.links, found.joints)
         self.links[robot_id] = found.links
