@@ -24,7 +24,7 @@ from bibikit.world.body import Body
 from bibikit.world.errors import WorldError, check_positive
 from bibikit.world.plan import CameraPlan
 from bibikit.world.pybullet_import import pybullet
-from bibikit.world.rate import Rate
+from bibikit.world.rate import LinkSensor
 from bibikit.world.rotation import matrix_from_quaternion, quaternion_from_euler
 
 p = pybullet()
@@ -48,7 +48,7 @@ def _check(plan: CameraPlan) -> None:
                          f"{plan.horizontal_fov}" + (f" (defined at {where})" if where else ""))
 
 
-class CameraSensor:
+class CameraSensor(LinkSensor[CameraPlan]):
     """One camera fixed to a link of the robot.
 
     Args:
@@ -60,17 +60,13 @@ class CameraSensor:
 
     def __init__(self, plan: CameraPlan, body: Body, keep_hidden: bool) -> None:
         _check(plan)
-        self.plan = plan
-        self.topic = plan.topic
-        self._body = body
-        self._link = body.link(plan.link, f"camera '{plan.name}' link", plan.where)
+        super().__init__(plan, body, "camera")
         self._offset = (list(plan.xyz), list(quaternion_from_euler(*plan.rpy)))
         aspect = plan.width / plan.height
         vertical_fov = 2.0 * math.atan(math.tan(plan.horizontal_fov / 2.0) / aspect)
         self._projection = p.computeProjectionMatrixFOV(
             math.degrees(vertical_fov), aspect, plan.near, plan.far,
             physicsClientId=body.client)
-        self._rate = Rate(plan.rate)
         self._colours = self._link_colours() if not plan.sees_own_robot else {}
         self._toggle = bool(self._colours) and not keep_hidden
         if keep_hidden:

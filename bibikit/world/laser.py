@@ -24,7 +24,7 @@ from bibikit.world.body import Body
 from bibikit.world.errors import WorldError, check_positive
 from bibikit.world.plan import LaserPlan
 from bibikit.world.pybullet_import import pybullet
-from bibikit.world.rate import Rate
+from bibikit.world.rate import LinkSensor
 from bibikit.world.rotation import (
     matrix_from_quaternion,
     quaternion_from_euler,
@@ -54,15 +54,12 @@ def _check(plan: LaserPlan) -> None:
                          f"{plan.min_angle} and {plan.max_angle} rad{where}")
 
 
-class LaserSensor:
+class LaserSensor(LinkSensor[LaserPlan]):
     """One laser scanner fixed to a link of a robot."""
 
     def __init__(self, plan: LaserPlan, body: Body, seed: int) -> None:
         _check(plan)
-        self.plan = plan
-        self.topic = plan.topic
-        self._body = body
-        self._link = body.link(plan.link, f"laser '{plan.name}' link", plan.where)
+        super().__init__(plan, body, "laser")
         angles = np.linspace(plan.min_angle, plan.max_angle, plan.samples)
         self.increment = (
             (plan.max_angle - plan.min_angle) / (plan.samples - 1) if plan.samples > 1 else 0.0
@@ -71,7 +68,6 @@ class LaserSensor:
         mount = matrix_from_quaternion(quaternion_from_euler(*plan.rpy))
         self._directions = rotate_rows(mount, in_scanner)  # beam directions in the link frame
         self._offset = np.array(plan.xyz, dtype=np.float64)
-        self._rate = Rate(plan.rate)
         self._rng = stream(seed, f"world.laser.{plan.name}")
 
     def read(self, time_ns: int) -> LaserScan | None:
