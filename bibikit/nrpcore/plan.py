@@ -11,6 +11,8 @@ from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
+from bibikit.record.manifest import SpecOrigin
+
 
 @dataclass(frozen=True)
 class Script:
@@ -88,8 +90,4 @@ class NrpCorePlan:
     functions: tuple[FunctionPlan, ...] = ()
     status_function: FunctionPlan | None = None
     recording: RecordingChoice = field(default_factory=RecordingChoice)
-    attachments: tuple[tuple[str, bytes], ...] = ()
-    spec_digest: str = ""
-    entry: str = ""
-    overrides: tuple[str, ...] = ()
-    stand_ins: tuple[Mapping[str, str], ...] = ()
+    origin: SpecOrigin = field(default_factory=SpecOrigin)

@@ -23,6 +23,7 @@ from bibikit.brain.network_plan import (
     VolumeTransmitterPlan,
 )
 from bibikit.errors import UserError
+from bibikit.record.manifest import SpecOrigin
 from bibikit.runtime.compile_world import compile_world
 from bibikit.runtime.run_plan import RecordingPlan, RunPlan
 from bibikit.sandbox import Sandbox
@@ -93,18 +94,13 @@ def compile_spec(
         views=views,
         mode=mode,
         world=world.plan,
-        stand_ins=tuple(stand_in.manifest() for stand_in in world.stand_ins),
         state_machines=tuple(_machines(spec, experiment)),
         python_tfs=tuple(python_tfs),
         data_files=data_files,
         declarative_tfs=tuple(declarative_tfs),
         devices=devices,
         recording=_recording(bibi.recording),
-        attachments=tuple((file.relpath, file.data) for file in spec.files)
-        + tuple((file.relpath, file.data) for file in spec.library),
-        spec_digest=spec.digest,
-        entry=spec.entry_relpath,
-        overrides=tuple(spec.overrides),
+        origin=SpecOrigin.of(spec, tuple(stand_in.manifest() for stand_in in world.stand_ins)),
         success=tuple(
             c.model_dump(exclude_none=True) for c in (experiment.success.conditions
                                                      if experiment.success else ())

@@ -14,6 +14,7 @@ from typing import Any
 from bibikit.errors import UserError
 from bibikit.nrpcore import gazebo_world
 from bibikit.nrpcore.plan import EnginePlan, FunctionPlan, NrpCorePlan, RecordingChoice, Script
+from bibikit.record.manifest import SpecOrigin
 from bibikit.seeding import check_seed
 from bibikit.simtime import s_to_ns
 from bibikit.spec import Spec
@@ -72,11 +73,7 @@ def compile_nrpcore(spec: Spec, *, seed: int | None = None,
             core.recording.level,
             None if datapacks == "all" else tuple((d.engine, d.name) for d in datapacks),
             core.recording.images_every),
-        attachments=tuple((f.relpath, f.data) for f in (*spec.files, *spec.library)),
-        spec_digest=spec.digest,
-        entry=spec.entry_relpath,
-        overrides=tuple(spec.overrides),
-        stand_ins=tuple(stand_ins),
+        origin=SpecOrigin.of(spec, tuple(stand_ins)),
     )
 
 

@@ -88,7 +88,7 @@ class Experiment:
         if self.spec.model.nrp_core is not None:
             return self._start_nrpcore(seed, sandbox)  # type: ignore[return-value]
         plan = compile_spec(self.spec, seed=seed, duration_s=self._duration, sandbox=sandbox)
-        name = f"{Path(plan.entry).stem or 'run'}.mcap"
+        name = f"{Path(plan.origin.entry).stem or 'run'}.mcap"
         out = self._out or Path(tempfile.mkdtemp(prefix="bibikit-")) / name
         loop = ClosedLoop(plan, out=out, engine=self._engine_name, threads=self._threads,
                           gui=self._gui, profile=self._profile, sandbox=sandbox,
@@ -103,7 +103,7 @@ class Experiment:
         from bibikit.runtime.nrpcore_run import NrpCoreRun
 
         plan = compile_nrpcore(self.spec, seed=seed, duration_s=self._duration)
-        name = f"{Path(plan.entry).stem or 'run'}.mcap"
+        name = f"{Path(plan.origin.entry).stem or 'run'}.mcap"
         out = self._out or Path(tempfile.mkdtemp(prefix="bibikit-")) / name
         return NrpCoreRun(plan, out=out, engine=self._engine_name, threads=self._threads,
                           gui=self._gui, sandbox=sandbox)

@@ -165,7 +165,7 @@ class ClosedLoop:
         if self._out is None:
             return
         self.recorder = Recorder(self._out, manifest=self._manifest(),
-                                 attachments=self.plan.attachments, live=self._live)
+                                 attachments=self.plan.origin.attachments, live=self._live)
         if self._live is not None and self._live.port == 0:  # a reset keeps the port
             self._live = replace(self._live, port=self.recorder.live.port)
         self.topics = TopicRecorder(self.recorder, self.plan, self.plan.network.resolution_ms,
@@ -202,20 +202,17 @@ class ClosedLoop:
             experiment=plan.name,
             seed=plan.seed,
             engine=self._engine.settings() if self._engine is not None else {"name": "none"},
-            spec_digest=plan.spec_digest,
-            entry=plan.entry,
-            overrides=list(plan.overrides),
             control_period_ns=plan.period_ns,
             duration_ns=plan.duration_ns,
             success=list(plan.success),
             populations=[{"name": name, "size": size} for name, size in plan.populations.items()],
             recording_level=plan.recording.level,
             recording_format=RECORDING_FORMAT,
-            stand_ins=list(plan.stand_ins),
             transfer_functions=[
                 {"file": name, "sha256": digest}
                 for name, digest in (self.tfs.sources if self.tfs is not None else ())
             ],
+            **plan.origin.manifest(),
             **self.sandbox.describe(),
         )
 

@@ -83,7 +83,7 @@ class NrpCoreRun:
                                           self.sandbox, plan.seed)
             self._check_names()
             self.recorder = Recorder(out, manifest=self._manifest(),
-                                     attachments=plan.attachments)
+                                     attachments=plan.origin.attachments)
         except BaseException:
             self._release()
             raise
@@ -123,18 +123,16 @@ class NrpCoreRun:
         return base_manifest(
             experiment=plan.name, seed=plan.seed,
             engine=brains[0] if brains else {"name": self.brain},
-            spec_digest=plan.spec_digest, entry=plan.entry, overrides=list(plan.overrides),
             control_period_ns=min(e.timestep_ns for e in self.engines),
             duration_ns=plan.duration_ns, populations=populations,
             recording_level=plan.recording.level, recording_format=RECORDING_FORMAT,
-            stand_ins=list(plan.stand_ins),
             nrp_core={"engines": [e.settings() for e in self.engines],
                       "functions": [{"name": f.name, "file": f.script.filename,
                                      "active": f.active} for f in plan.functions]},
             transfer_functions=[{"file": f.script.filename, "sha256": _sha(f.script.code)}
                                 for f in (*plan.functions, *filter(None, [
                                     plan.status_function]))],
-            success=[], **self.sandbox.describe())
+            success=[], **plan.origin.manifest(), **self.sandbox.describe())
 
     def _release(self) -> None:
         for engine in self.engines:

@@ -14,6 +14,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from bibikit.brain.network_plan import NetworkPlan
+from bibikit.record.manifest import SpecOrigin
 from bibikit.simtime import NS_PER_S
 from bibikit.statemachine import MachineSource
 from bibikit.tf import DeclarativeTFPlan, DevicePlan, PythonTFPlan
@@ -56,14 +57,9 @@ class RunPlan:
     devices: tuple[DevicePlan, ...] = ()
     """Every brain device of the transfer functions (already in ``network``)."""
     recording: RecordingPlan = field(default_factory=RecordingPlan)
-    attachments: tuple[tuple[str, bytes], ...] = ()
-    spec_digest: str = ""
-    entry: str = ""
-    overrides: tuple[str, ...] = ()
+    origin: SpecOrigin = field(default_factory=SpecOrigin)
     success: tuple[Mapping[str, Any], ...] = ()
     """The experiment's success conditions (recorded in the manifest, judged by reports)."""
-    stand_ins: tuple[Mapping[str, str], ...] = ()
-    """The stand-ins run for NRP models (recorded in the manifest)."""
     state_machines: tuple[MachineSource, ...] = ()
     """The ExD's state machines (control, then evaluation ones), stepped every period."""
 

@@ -75,6 +75,12 @@ class Spec:
             h.update(f.data)
         return "sha256:" + h.hexdigest()
 
+    @property
+    def attachments(self) -> tuple[tuple[str, bytes], ...]:
+        """(relpath, bytes) of what a recording attaches: the spec's files, then the library
+        files it uses (a replay rebuilds the run from them)."""
+        return tuple((f.relpath, f.data) for f in (*self.files, *self.library))
+
     def resolve(self, ref: str) -> Path:
         """The absolute path of a file reference of the spec (TF ``src``, robot ``model``):
         relative to the spec folder, as the NRP resolved them relative to the experiment

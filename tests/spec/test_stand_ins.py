@@ -60,7 +60,7 @@ def test_validate_names_the_stand_ins_and_attaches_them(write) -> None:
     assert any(n.startswith("NRP world 'virtual_room/virtual_room.sdf': bibikit runs its "
                             "stand-in bibikit.worlds/virtual_room.yaml") for n in notes)
     plan = compile_spec(spec, duration_s=1.0)
-    assert [s["bibikit"] for s in plan.stand_ins] == [
+    assert [s["bibikit"] for s in plan.origin.stand_ins] == [
         "bibikit.robots/clearpath_husky/husky.yaml", "bibikit.worlds/virtual_room.yaml"]
     assert plan.world.robot.robot_id == "husky"
     assert plan.world.cameras[0].topic == "/husky/husky/camera"
