@@ -1,4 +1,5 @@
-"""Reading spec files safely: size cap, references confined to the spec's folder.
+"""Reading spec files safely: size cap, references confined to the spec's folder, XML parsed
+without entities, DTDs or network.
 
 A spec is untrusted input: it may name any path. Every reference is resolved relative to the
 file that makes it and must stay inside the spec's root folder (no absolute paths, no ``..``
@@ -10,6 +11,10 @@ from __future__ import annotations
 import os
 from dataclasses import dataclass
 from pathlib import Path
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from lxml import etree
 
 MAX_FILE_BYTES = 5 * 1024 * 1024
 
@@ -71,6 +76,17 @@ def resolve_ref(root: Path, base_dir: Path, ref: str) -> Resolved:
     except ValueError:
         raise EscapesRoot(f"'{ref}' leads outside the spec folder '{root}'") from None
     return Resolved(candidate, relative.as_posix())
+
+
+def xml_parser(*, remove_comments: bool = False, remove_pis: bool = False) -> etree.XMLParser:
+    """The lxml parser for XML a spec brings (every XML reader of bibikit uses it): no
+    entities resolved, no DTD loaded, no network, no huge trees; comments and processing
+    instructions dropped when asked."""
+    from lxml import etree
+
+    return etree.XMLParser(resolve_entities=False, no_network=True, load_dtd=False,
+                           dtd_validation=False, huge_tree=False,
+                           remove_comments=remove_comments, remove_pis=remove_pis)
 
 
 def display_name(path: Path) -> str:

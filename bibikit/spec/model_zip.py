@@ -20,6 +20,7 @@ from pathlib import Path, PurePosixPath
 from lxml import etree
 
 from bibikit.errors import UserError
+from bibikit.spec.files import xml_parser
 from bibikit.spec.robot_files import RobotFile, read_robot
 
 MAX_MEMBERS = 2000
@@ -155,9 +156,8 @@ def _config_sdf(data: bytes) -> str | None:
     """The ``<sdf>`` file a Gazebo model.config names."""
     if b"<!DOCTYPE" in data or b"<!ENTITY" in data:
         return None
-    parser = etree.XMLParser(resolve_entities=False, no_network=True, load_dtd=False)
     try:
-        root = etree.fromstring(data, parser)
+        root = etree.fromstring(data, xml_parser())
     except etree.XMLSyntaxError:
         return None
     found = root.find("sdf")

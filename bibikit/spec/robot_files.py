@@ -13,7 +13,7 @@ from dataclasses import dataclass
 from lxml import etree
 
 from bibikit.errors import UserError
-from bibikit.spec.files import ReadFailure, read_capped
+from bibikit.spec.files import ReadFailure, read_capped, xml_parser
 from bibikit.spec.library import ICUB_MODELS, ICUB_MODELS_HINT, installed_file
 from bibikit.spec.urdf_overlay import OverlayError, assemble, overlay_base
 
@@ -41,10 +41,7 @@ def parse_robot(data: bytes) -> etree._Element:
     """The root element of a robot model; ``etree.XMLSyntaxError`` when it is not XML."""
     if b"<!DOCTYPE" in data or b"<!ENTITY" in data:
         raise etree.XMLSyntaxError("DOCTYPE and ENTITY declarations are not allowed", 0, 1, 1)
-    parser = etree.XMLParser(
-        resolve_entities=False, no_network=True, load_dtd=False, huge_tree=False
-    )
-    return etree.fromstring(data, parser)
+    return etree.fromstring(data, xml_parser())
 
 
 def _installed(ref: str) -> bytes:

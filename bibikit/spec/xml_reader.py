@@ -17,6 +17,7 @@ from pydantic import BaseModel
 
 from bibikit.spec import model as m
 from bibikit.spec.diagnostics import Diagnostic, Location, did_you_mean, make
+from bibikit.spec.files import xml_parser
 from bibikit.spec.introspect import field_names, literal_value, shape_of
 from bibikit.spec.sourcemap import Parsed, PathKey, SourceMap, dotted
 from bibikit.spec.versions import FORMAT_KEY
@@ -34,18 +35,6 @@ from bibikit.spec.xml_names import (
     XSI_NS,
     XSI_TYPE,
 )
-
-
-def _parser() -> etree.XMLParser:
-    return etree.XMLParser(
-        resolve_entities=False,
-        no_network=True,
-        load_dtd=False,
-        dtd_validation=False,
-        huge_tree=False,
-        remove_comments=True,
-        remove_pis=True,
-    )
 
 
 class _Reader:
@@ -207,7 +196,7 @@ def parse_xml(data: bytes, file: str) -> Parsed:
         )
         return Parsed(None, reader.where, reader.problems)
     try:
-        root = etree.fromstring(data, _parser())
+        root = etree.fromstring(data, xml_parser(remove_comments=True, remove_pis=True))
     except etree.XMLSyntaxError as error:
         line, column = error.position if error.position else (1, 1)
         reader.error(Location(file, line or 1, (column or 0) + 1), (), f"XML syntax: {error.msg}")

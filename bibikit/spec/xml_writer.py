@@ -14,6 +14,7 @@ from lxml import etree
 from pydantic import BaseModel
 
 from bibikit.spec import model as m
+from bibikit.spec.files import xml_parser
 from bibikit.spec.introspect import shape_of
 from bibikit.spec.versions import FORMAT_VERSION
 from bibikit.spec.xml_names import (
@@ -26,7 +27,7 @@ from bibikit.spec.xml_names import (
     XSI_TYPE,
 )
 
-_PARSER = etree.XMLParser(resolve_entities=False, no_network=True, load_dtd=False)
+_PARSER = xml_parser()
 
 
 def fmt(value: Any) -> str:

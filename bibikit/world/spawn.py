@@ -18,7 +18,7 @@ from pathlib import Path, PurePosixPath
 
 from lxml import etree
 
-from bibikit.spec.files import EscapesRoot, resolve_ref
+from bibikit.spec.files import EscapesRoot, resolve_ref, xml_parser
 from bibikit.spec.library import robots_root
 from bibikit.vocabulary import GAZEBO_MATERIALS
 
@@ -78,11 +78,6 @@ class ModelDescription:
     meshes: tuple[Path, ...] = field(default=())
 
 
-def _parser() -> etree.XMLParser:
-    return etree.XMLParser(resolve_entities=False, no_network=True, load_dtd=False,
-                           huge_tree=False, remove_comments=True)
-
-
 def _numbers(el: etree._Element | None, count: int, what: str,
              default: tuple[float, ...] | None = None) -> tuple[float, ...]:
     if el is None or not (el.text or "").strip():
@@ -114,7 +109,7 @@ def parse_sdf(text: str, name: str, spec_root: Path | None) -> ModelDescription:
     if "<!DOCTYPE" in text or "<!ENTITY" in text:
         raise SpawnError("DOCTYPE and ENTITY declarations are not allowed in a spawned SDF")
     try:
-        root = etree.fromstring(text.strip().encode("utf-8"), _parser())
+        root = etree.fromstring(text.strip().encode("utf-8"), xml_parser(remove_comments=True))
     except etree.XMLSyntaxError as error:
         raise SpawnError(f"the SDF is not valid XML: {error}") from None
     model = root if root.tag == "model" else root.find("model")

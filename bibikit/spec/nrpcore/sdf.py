@@ -15,6 +15,8 @@ from dataclasses import dataclass, field
 
 from lxml import etree
 
+from bibikit.spec.files import xml_parser
+
 Pose = tuple[float, float, float, float, float, float]
 ZERO: Pose = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
 CAMERA_PLUGIN = "CameraControllerPlugin"
@@ -258,10 +260,8 @@ def read_sdf(data: bytes) -> SdfFile:
     """
     if b"<!DOCTYPE" in data or b"<!ENTITY" in data:
         raise SdfError("DOCTYPE and ENTITY declarations are not allowed")
-    parser = etree.XMLParser(resolve_entities=False, no_network=True, load_dtd=False,
-                             huge_tree=False, remove_comments=True)
     try:
-        root = etree.fromstring(data, parser)
+        root = etree.fromstring(data, xml_parser(remove_comments=True))
     except etree.XMLSyntaxError as error:
         raise SdfError(f"not XML: {error}") from None
     world = root.find("world") if root.tag == "sdf" else (root if root.tag == "world" else None)
