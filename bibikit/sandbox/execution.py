@@ -4,8 +4,9 @@ Transfer functions, brain scripts and state machines all go through a :class:`Sa
 ``compile`` (restricted: RestrictedPython under bibikit's policy; trusted: Python's own),
 ``namespace`` (the names the code gets, its ``__import__`` and builtins), ``run`` (the file's
 top level, under the load budget) and ``call`` (one call of a function it defined, under the
-call budget). ``--trust`` and ``Experiment(trust=True)`` make a trusted sandbox; the limits
-apply either way.
+call budget); ``load`` and :func:`located_call` do the last two for a runner whose errors
+name the file and line (brain scripts, NRP-core's files). ``--trust`` and
+``Experiment(trust=True)`` make a trusted sandbox; the limits apply either way.
 """
 
 from __future__ import annotations
