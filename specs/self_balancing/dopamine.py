@@ -19,6 +19,7 @@
 import math
 
 import numpy as np
+
 TAU_S = 0.1  # s
 K_V = 0.1  # rad per m/s: the robot should lean against its speed to slow down
 D0 = 500.0  # Hz per dopamine neuron at zero prediction error
