@@ -11,6 +11,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
+from typing import Generic, TypeVar
 
 import numpy as np
 
@@ -70,28 +71,22 @@ class CheckedProjection:
     info: catalogue.ModelInfo
 
 
-@dataclass(frozen=True)
-class CheckedSpikeInput:
-    """A spike input with delays in steps."""
-
-    plan: SpikeInputPlan
-    delay_steps: np.ndarray
+PlanT = TypeVar("PlanT")
+StepsT = TypeVar("StepsT", int, np.ndarray)
 
 
 @dataclass(frozen=True)
-class CheckedCurrentInput:
-    """A current input with its delay in steps."""
+class Delayed(Generic[PlanT, StepsT]):
+    """A spike input, current input or volume transmitter with its delay in steps: one per
+    connection (an array) or one for all (an int)."""
 
-    plan: CurrentInputPlan
-    delay_steps: int
+    plan: PlanT
+    delay_steps: StepsT
 
 
-@dataclass(frozen=True)
-class CheckedVolumeTransmitter:
-    """A volume transmitter with its delay in steps."""
-
-    plan: VolumeTransmitterPlan
-    delay_steps: int
+CheckedSpikeInput = Delayed[SpikeInputPlan, np.ndarray]
+CheckedCurrentInput = Delayed[CurrentInputPlan, int]
+CheckedVolumeTransmitter = Delayed[VolumeTransmitterPlan, int]
 
 
 @dataclass(frozen=True)
@@ -245,7 +240,7 @@ def check_plan(plan: NetworkPlan) -> CheckedPlan:
         if vt.deliver_interval < 1:
             raise UserError(f"{what}: deliver_interval must be >= 1, got {vt.deliver_interval}")
         steps = int(delay_steps(vt.delay, h, what).item())
-        volume_transmitters[vt.name] = CheckedVolumeTransmitter(vt, steps)
+        volume_transmitters[vt.name] = Delayed(vt, steps)
     projections = {}
     for proj in plan.projections:
         what = f"projection '{proj.name}'"
@@ -273,7 +268,7 @@ def check_plan(plan: NetworkPlan) -> CheckedPlan:
         _indices(inp.channel, inp.n_channels, what, "channel")
         _indices(inp.post, target.plan.size, what, "post")
         _receptor(what, inp.receptor_type, target)
-        spike_inputs[inp.name] = CheckedSpikeInput(inp, delay_steps(inp.delay, h, what))
+        spike_inputs[inp.name] = Delayed(inp, delay_steps(inp.delay, h, what))
     current_inputs = {}
     for cur in plan.current_inputs:
         what = f"current input '{cur.name}'"
@@ -281,9 +276,7 @@ def check_plan(plan: NetworkPlan) -> CheckedPlan:
         if not target.has_voltage:
             raise UserError(f"{what}: a parrot_neuron takes no current")
         _indices(cur.post, target.plan.size, what, "post")
-        current_inputs[cur.name] = CheckedCurrentInput(
-            cur, int(delay_steps(cur.delay, h, what).item())
-        )
+        current_inputs[cur.name] = Delayed(cur, int(delay_steps(cur.delay, h, what).item()))
     _check_poisson_sources(plan.poisson_sources, spike_inputs)
     delays = [p.delay_steps for p in projections.values()]
     delays += [s.delay_steps for s in spike_inputs.values()]
