@@ -123,9 +123,25 @@ class BasePosePlan:
 
 
 @dataclass(frozen=True)
-class CameraPlan:
-    """A camera on ``link`` rendered by pybullet's TinyRenderer at ``rate`` (frames per second
-    of simulated time), looking along +x of its frame (``xyz`` m, ``rpy`` rad in the link).
+class LinkSensorPlan:
+    """A sensor fixed to ``link`` at ``xyz`` (m) / ``rpy`` (rad) in the link frame, reading at
+    ``rate`` (readings per second of simulated time; ``bibikit.world.rate``): what a camera and
+    a laser have alike."""
+
+    name: str = ""
+    link: str = "chassis"
+    topic: str = ""
+    rate: float = 10.0
+    xyz: Vector = (0.0, 0.0, 0.0)
+    rpy: Vector = (0.0, 0.0, 0.0)
+    where: str = ""
+    robot_id: str = ""
+
+
+@dataclass(frozen=True)
+class CameraPlan(LinkSensorPlan):
+    """A camera rendered by pybullet's TinyRenderer at ``rate`` (frames per second of
+    simulated time), looking along +x of its frame.
 
     Args:
         horizontal_fov: horizontal field of view (rad); the vertical one follows from the
@@ -135,25 +151,18 @@ class CameraPlan:
     """
 
     name: str = "camera"
-    link: str = "chassis"
     topic: str = CAMERA_TOPIC
     width: int = 160
     height: int = 120
     horizontal_fov: float = 1.0472
-    rate: float = 10.0
     near: float = 0.05
     far: float = 50.0
-    xyz: Vector = (0.0, 0.0, 0.0)
-    rpy: Vector = (0.0, 0.0, 0.0)
     sees_own_robot: bool = False
-    where: str = ""
-    robot_id: str = ""
 
 
 @dataclass(frozen=True)
-class LaserPlan:
-    """A planar laser scanner on ``link`` at ``xyz`` (m) / ``rpy`` (rad) in the link frame,
-    scanning at ``rate`` (scans per second of simulated time).
+class LaserPlan(LinkSensorPlan):
+    """A planar laser scanner, scanning at ``rate`` (scans per second of simulated time).
 
     Args:
         samples: beams per scan, evenly spaced from ``min_angle`` to ``max_angle`` (rad, both
@@ -166,19 +175,13 @@ class LaserPlan:
     """
 
     name: str = "laser"
-    link: str = "chassis"
     topic: str = LASER_TOPIC
     samples: int = 360
     min_angle: float = -1.5707963267948966
     max_angle: float = 1.5707963267948966
     range_min: float = 0.1
     range_max: float = 10.0
-    rate: float = 10.0
     noise: float = 0.0
-    xyz: Vector = (0.0, 0.0, 0.0)
-    rpy: Vector = (0.0, 0.0, 0.0)
-    where: str = ""
-    robot_id: str = ""
     aliases: tuple[str, ...] = ()
 
 

@@ -12,9 +12,9 @@ from typing import Generic, TypeVar
 
 from bibikit.simtime import NS_PER_S
 from bibikit.world.body import Body
-from bibikit.world.plan import CameraPlan, LaserPlan
+from bibikit.world.plan import LinkSensorPlan
 
-PlanT = TypeVar("PlanT", CameraPlan, LaserPlan)
+PlanT = TypeVar("PlanT", bound=LinkSensorPlan)
 
 
 class Rate:
