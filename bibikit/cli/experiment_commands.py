@@ -7,14 +7,13 @@ from __future__ import annotations
 
 import json
 import sys
+from argparse import ArgumentParser
 from collections.abc import Callable
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-import typer
-
-from bibikit.cli import app
-from bibikit.cli.run_commands import ENGINE_HELP
+from bibikit.cli import at_least, command
+from bibikit.cli.run_commands import add_run_arguments
 from bibikit.errors import UserError
 
 if TYPE_CHECKING:
@@ -72,37 +71,36 @@ def _duration_text(seconds: float) -> str:
     return f"{hours}:{minutes:02d}:{secs:02d}"
 
 
-@app.command()
-def sweep(
-    path: Path = typer.Argument(..., help="The spec: an .exc, a .bibi or a YAML file."),
-    seeds: str = typer.Option("0-9", help="Seeds to run: 0-9, 1,3,5 or 0-3,7."),
-    grid: list[str] = typer.Option(
-        [], "--grid",
+def _sweep_arguments(parser: ArgumentParser) -> None:
+    add_run_arguments(parser)
+    parser.add_argument("--seeds", default="0-9", help="Seeds to run: 0-9, 1,3,5 or 0-3,7 [0-9].")
+    parser.add_argument(
+        "--grid", action="append", default=[], metavar="KEY=V1,V2,...",
         help="Sweep a spec field: dotted.key=V1,V2,... (each value YAML, as --set takes it; "
-             "commas inside brackets or quotes stay in a value: 'key=[1,2],[3,4]'). Several "
-             "--grid options make a product.",
-    ),
-    scheduler: str | None = typer.Option(
-        None, help="Run on the Dask cluster of this scheduler (tcp://HOST:PORT; "
-                   "pip install 'bibikit[cluster]')."
-    ),
-    jobs: int | None = typer.Option(
-        None, min=1, help="Points run at once (default: min(points, CPUs); on a cluster, "
-                          "twice its worker threads)."
-    ),
-    duration: float | None = typer.Option(
-        None, help="Simulated seconds per run (default: the experiment timeout)."
-    ),
-    engine: str = typer.Option("numpy", help=ENGINE_HELP),
-    threads: int = typer.Option(1, min=1, help="Brain engine threads of each run (NEST)."),
-    set_: list[str] = typer.Option([], "--set", help="Override a spec field: dotted.key=VALUE."),
-    force: bool = typer.Option(False, "--force", help="Run every point again, also those "
-                                                      "whose recording is already there."),
-    out: Path | None = typer.Option(
-        None, help="Folder for the recordings and results.csv (default: <spec stem>_sweep)."
-    ),
-    as_json: bool = typer.Option(False, "--json", help="Print the points and summary as JSON."),
-) -> None:
+        "commas inside brackets or quotes stay in a value: 'key=[1,2],[3,4]'). Several --grid "
+        "options make a product.")
+    parser.add_argument("--scheduler", help="Run on the Dask cluster of this scheduler "
+                        "(tcp://HOST:PORT; pip install 'bibikit[cluster]').")
+    parser.add_argument("--jobs", type=at_least(1),
+                        help="Points run at once [min(points, CPUs); on a cluster, twice its "
+                        "worker threads].")
+    parser.add_argument("--duration", type=float,
+                        help="Simulated seconds per run [the experiment timeout].")
+    parser.add_argument("--threads", type=at_least(1), default=1,
+                        help="Brain engine threads of each run (NEST) [1].")
+    parser.add_argument("--force", action="store_true",
+                        help="Run every point again, also those whose recording is already "
+                        "there.")
+    parser.add_argument("--out", type=Path, help="Folder for the recordings and results.csv "
+                        "[<spec stem>_sweep].")
+    parser.add_argument("--json", dest="as_json", action="store_true",
+                        help="Print the points and summary as JSON.")
+
+
+@command(_sweep_arguments, "Run an experiment over seeds and grid values.")
+def sweep(path: Path, engine: str, set_: list[str], seeds: str, grid: list[str],
+          scheduler: str | None, jobs: int | None, duration: float | None, threads: int,
+          force: bool, out: Path | None, as_json: bool) -> None:
     """Run one experiment over seeds and grid values, locally or on a Dask cluster; a point
     whose recording is already in the folder is not run again."""
     from bibikit.runtime.sweep import run_sweep
@@ -128,16 +126,16 @@ def sweep(
                         hint="each failed point's error is in its row")
 
 
-@app.command()
-def report(
-    paths: list[Path] = typer.Argument(
-        ..., help="A recording, several, a sweep's folder, or several folders (an "
-        "experiment's sweep first, then its controls)."
-    ),
-    out: Path | None = typer.Option(
-        None, help="Report folder (default: <recording stem>_report, or <folder>/report)."
-    ),
-) -> None:
+def _report_arguments(parser: ArgumentParser) -> None:
+    parser.add_argument("paths", type=Path, nargs="+",
+                        help="A recording, several, a sweep's folder, or several folders (an "
+                        "experiment's sweep first, then its controls).")
+    parser.add_argument("--out", type=Path, help="Report folder [<recording stem>_report, or "
+                        "<folder>/report].")
+
+
+@command(_report_arguments, "Draw figures and an HTML page from recordings or sweeps.")
+def report(paths: list[Path], out: Path | None) -> None:
     """Draw figures (PNG) and an HTML page from one recording, or compare a sweep's runs
     (for a sweep's folder: learning curves per grid value, falls against each grid key)."""
     from bibikit.report.build import (

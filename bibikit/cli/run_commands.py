@@ -8,12 +8,12 @@ from __future__ import annotations
 
 import json
 import sys
+from argparse import ArgumentParser
 from pathlib import Path
 from typing import Any
 
-import typer
-
-from bibikit.cli import app
+from bibikit.cli import at_least, command, port_number
+from bibikit.errors import UserError
 from bibikit.vocabulary import CALL_BUDGET_S, FALL_EVENT, MEMORY_LIMIT_MB
 
 ENGINE_HELP = (
@@ -24,6 +24,15 @@ LIVE_HELP = ("Serve the run live to Foxglove while it runs (a WebSocket server o
              "the recording is the same).")
 TRUST_HELP = ("Run the spec's Python with your full rights (files, processes, network) "
               "instead of the restricted policy: only for a spec whose author you trust.")
+SET_HELP = "Override a spec field: dotted.key=VALUE (repeatable)."
+
+
+def add_run_arguments(parser: ArgumentParser) -> None:
+    """The arguments ``run`` and ``sweep`` share: which engine, how long, what overridden."""
+    parser.add_argument("path", type=Path, help="The spec: an .exc, a .bibi or a YAML file.")
+    parser.add_argument("--engine", default="numpy", help=ENGINE_HELP + " [numpy]")
+    parser.add_argument("--set", dest="set_", action="append", default=[], metavar="KEY=VALUE",
+                        help=SET_HELP)
 
 
 def _progress_printer() -> Any:
@@ -80,43 +89,48 @@ def format_profile(profile: dict[str, Any]) -> str:
     return "\n".join(lines)
 
 
-@app.command()
-def run(
-    path: Path = typer.Argument(..., help="The spec: an .exc, a .bibi or a YAML file."),
-    seed: int | None = typer.Option(None, help="Override the experiment seed."),
-    duration: float | None = typer.Option(None, help="Simulated seconds [experiment timeout]."),
-    out: Path | None = typer.Option(None, help="Recording to write [<spec name>.mcap]."),
-    engine: str = typer.Option("numpy", help=ENGINE_HELP),
-    set_: list[str] = typer.Option([], "--set", help="Override a spec field: dotted.key=VALUE."),
-    threads: int | None = typer.Option(
-        None, min=1, help="Brain engine threads: NEST's (its results depend on them); with the "
-        "numpy engine 2 runs its kernel beside the physics, 1 in turn (the same results) "
-        "[1]."),
-    gui: bool = typer.Option(False, "--gui", help="Open pybullet's window."),
-    as_json: bool = typer.Option(False, "--json", help="Print the run summary as JSON."),
-    profile: bool = typer.Option(False, "--profile",
-                                 help="Time each stage of the loop; add it to the summary."),
-    trust: bool = typer.Option(False, "--trust", help=TRUST_HELP),
-    call_budget: float = typer.Option(
-        CALL_BUDGET_S, min=0,
-        help="Wall seconds one call of a transfer function may take (0: none)."),
-    memory_limit: float = typer.Option(
-        MEMORY_LIMIT_MB, min=0, help="MB the run's memory may grow while the spec's Python runs "
-        "(0: none)."),
-    live: bool = typer.Option(False, "--live", help=LIVE_HELP),
-    port: int | None = typer.Option(None, min=0, max=65535,
-                                    help="The live view's port on 127.0.0.1 (0: any free "
-                                    "port) [8765]."),
-    realtime: bool = typer.Option(False, "--realtime",
-                                  help="With --live: run no faster than real time."),
-) -> None:
+def _run_arguments(parser: ArgumentParser) -> None:
+    add_run_arguments(parser)
+    parser.add_argument("--seed", type=int, help="Override the experiment seed.")
+    parser.add_argument("--duration", type=float,
+                        help="Simulated seconds [experiment timeout].")
+    parser.add_argument("--out", type=Path, help="Recording to write [<spec name>.mcap].")
+    parser.add_argument(
+        "--threads", type=at_least(1),
+        help="Brain engine threads: NEST's (its results depend on them); with the numpy engine "
+        "2 runs its kernel beside the physics, 1 in turn (the same results) [1].")
+    parser.add_argument("--gui", action="store_true", help="Open pybullet's window.")
+    parser.add_argument("--json", dest="as_json", action="store_true",
+                        help="Print the run summary as JSON.")
+    parser.add_argument("--profile", action="store_true",
+                        help="Time each stage of the loop; add it to the summary.")
+    parser.add_argument("--trust", action="store_true", help=TRUST_HELP)
+    parser.add_argument(
+        "--call-budget", type=at_least(0, float), default=CALL_BUDGET_S,
+        help=f"Wall seconds one call of a transfer function may take (0: none) [{CALL_BUDGET_S}].")
+    parser.add_argument(
+        "--memory-limit", type=at_least(0, float), default=MEMORY_LIMIT_MB,
+        help="MB the run's memory may grow while the spec's Python runs (0: none) "
+        f"[{MEMORY_LIMIT_MB}].")
+    parser.add_argument("--live", action="store_true", help=LIVE_HELP)
+    parser.add_argument("--port", type=port_number,
+                        help="The live view's port on 127.0.0.1 (0: any free port) [8765].")
+    parser.add_argument("--realtime", action="store_true",
+                        help="With --live: run no faster than real time.")
+
+
+@command(_run_arguments, "Run an experiment and record it to one MCAP file.")
+def run(path: Path, engine: str, set_: list[str], seed: int | None, duration: float | None,
+        out: Path | None, threads: int | None, gui: bool, as_json: bool, profile: bool,
+        trust: bool, call_budget: float, memory_limit: float, live: bool, port: int | None,
+        realtime: bool) -> None:
     """Run an experiment and record it to one MCAP file."""
     from bibikit.record.live import DEFAULT_PORT
     from bibikit.runtime import Experiment
     from bibikit.sandbox import Limits
 
     if not live and (port is not None or realtime):
-        raise typer.BadParameter("--port and --realtime go with --live", param_hint="--live")
+        raise UserError("--port and --realtime go with --live", exit_code=2)
     limits = Limits(call_s=call_budget, memory_mb=memory_limit)
     experiment = Experiment(path, seed=seed, engine=engine, out=out or Path(f"{path.stem}.mcap"),
                             duration=duration, overrides=set_, threads=threads, gui=gui,
@@ -131,12 +145,15 @@ def run(
     _print_summary(summary.to_dict(), as_json)
 
 
-@app.command()
-def replay(
-    recording: Path = typer.Argument(..., help="A recording made by bibikit run."),
-    as_json: bool = typer.Option(False, "--json", help="Print the result as JSON."),
-    trust: bool = typer.Option(False, "--trust", help=TRUST_HELP),
-) -> None:
+def _replay_arguments(parser: ArgumentParser) -> None:
+    parser.add_argument("recording", type=Path, help="A recording made by bibikit run.")
+    parser.add_argument("--json", dest="as_json", action="store_true",
+                        help="Print the result as JSON.")
+    parser.add_argument("--trust", action="store_true", help=TRUST_HELP)
+
+
+@command(_replay_arguments, "Re-run a recording from its attachments and compare the digests.")
+def replay(recording: Path, as_json: bool, trust: bool) -> int:
     """Re-run a recording from its attachments alone and check that the digest matches."""
     from bibikit.runtime.replay import replay as replay_recording
 
@@ -152,15 +169,19 @@ def replay(
             verdict += (f" (the recording was not finished: compared the periods it holds, "
                         f"up to t = {result['until_s']:.3f} s)")
         print(f"{verdict}\nrecorded: {result['recorded']}\nreplayed: {result['replayed']}")
-    raise typer.Exit(0 if result["match"] else 1)
+    return 0 if result["match"] else 1
 
 
-@app.command()
-def weights(
-    recording: Path = typer.Argument(..., help="A recording with weights in it."),
-    out: Path = typer.Option(..., help="JSON file to write: {projection: [weights]}."),
-    at: float | None = typer.Option(None, help="Simulated time (s) to take them at (the end)."),
-) -> None:
+def _weights_arguments(parser: ArgumentParser) -> None:
+    parser.add_argument("recording", type=Path, help="A recording with weights in it.")
+    parser.add_argument("--out", type=Path, required=True,
+                        help="JSON file to write: {projection: [weights]}.")
+    parser.add_argument("--at", type=float,
+                        help="Simulated time (s) to take them at [the end].")
+
+
+@command(_weights_arguments, "Save a recording's weights as JSON, to load into a spec.")
+def weights(recording: Path, out: Path, at: float | None) -> None:
     """Save the recorded weights, to load into a spec with weight: {from_file: {src: FILE}}."""
     from bibikit.record.weights import recorded_weights
     from bibikit.simtime import s_to_ns

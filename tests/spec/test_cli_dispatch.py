@@ -10,7 +10,7 @@ import subprocess
 import sys
 from importlib import import_module
 
-from bibikit.cli import COMMAND_MODULES, app
+from bibikit.cli import COMMAND_MODULES, COMMANDS
 
 from .conftest import BALANCER
 
@@ -26,10 +26,7 @@ def _cli(*args: str) -> subprocess.CompletedProcess[str]:
 def test_command_table_matches_the_registered_commands() -> None:
     for module in set(COMMAND_MODULES.values()):
         import_module(module)
-    registered = {
-        (info.name or info.callback.__name__).replace("_", "-"): info.callback.__module__
-        for info in app.registered_commands
-    }
+    registered = {name: registered.module for name, registered in COMMANDS.items()}
     assert registered == COMMAND_MODULES
 
 
@@ -54,7 +51,8 @@ def test_validate_imports_only_the_spec_commands() -> None:
 def test_app_help_lists_every_command() -> None:
     done = _cli("--help")
     assert done.returncode == 0
-    listed = {line.split()[0] for line in done.stdout.split("Commands:")[1].splitlines() if line}
+    listing = done.stdout.split("Commands:\n")[1].split("\n\n")[0]
+    listed = {line.split()[0] for line in listing.splitlines()}
     assert listed == set(COMMAND_MODULES)
 
 
@@ -68,4 +66,4 @@ def test_usage_errors_exit_2_without_a_traceback() -> None:
         done = _cli(*args)
         assert done.returncode == 2, args
         assert "Traceback" not in done.stderr, args
-        assert "Usage: " in done.stderr, args
+        assert "usage: bibikit" in done.stderr, args
