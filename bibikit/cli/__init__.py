@@ -27,20 +27,17 @@ DESCRIPTION = "Declarative, reproducible embodied spiking-network experiments."
 DEBUG_FLAG = "--debug"
 DEBUG_HELP = "Show a Python traceback on errors."
 
-COMMAND_MODULES: dict[str, str] = {
-    "validate": "bibikit.cli.spec_commands",
-    "convert": "bibikit.cli.spec_commands",
-    "schema": "bibikit.cli.spec_commands",
-    "new": "bibikit.cli.spec_commands",
-    "run": "bibikit.cli.run_commands",
-    "replay": "bibikit.cli.run_commands",
-    "weights": "bibikit.cli.run_commands",
-    "sweep": "bibikit.cli.experiment_commands",
-    "report": "bibikit.cli.experiment_commands",
+COMMAND_GROUPS: dict[str, tuple[str, ...]] = {
+    "bibikit.cli.spec_commands": ("validate", "convert", "schema", "new"),
+    "bibikit.cli.run_commands": ("run", "replay", "weights"),
+    "bibikit.cli.experiment_commands": ("sweep", "report"),
 }
-"""The module that registers each command (importing a module registers its commands)."""
+"""The commands each module registers (importing a module registers its commands)."""
 
-BRIEF_COMMANDS = frozenset({"validate", "convert", "schema", "new"})
+COMMAND_MODULES = {name: module for module, names in COMMAND_GROUPS.items() for name in names}
+"""The module that registers each command."""
+
+BRIEF_COMMANDS = frozenset(COMMAND_GROUPS["bibikit.cli.spec_commands"])
 """Commands that read size-capped spec files and exit within a fraction of a second."""
 
 Arguments = Callable[[argparse.ArgumentParser], None]
@@ -135,7 +132,7 @@ def register(argv: Sequence[str]) -> str | None:
     if words and words[0] in COMMAND_MODULES:
         import_module(COMMAND_MODULES[words[0]])
         return words[0]
-    for module in dict.fromkeys(COMMAND_MODULES.values()):
+    for module in COMMAND_GROUPS:
         import_module(module)
     return None
 

@@ -107,18 +107,9 @@ def sweep(path: Path, engine: str, set_: list[str], seeds: str, grid: list[str],
     from bibikit.runtime.sweep_points import parse_grid, parse_seeds
 
     result = run_sweep(
-        path,
-        parse_seeds(seeds),
-        out_dir=out or Path(f"{path.stem}_sweep"),
-        grid=parse_grid(grid, set_),
-        jobs=jobs,
-        scheduler=scheduler,
-        duration=duration,
-        engine=engine,
-        threads=threads,
-        overrides=set_,
-        force=force,
-        progress=_progress_bar(),
+        path, parse_seeds(seeds), out_dir=out or Path(f"{path.stem}_sweep"),
+        grid=parse_grid(grid, set_), jobs=jobs, scheduler=scheduler, duration=duration,
+        engine=engine, threads=threads, overrides=set_, force=force, progress=_progress_bar(),
     )
     print(json.dumps(result.to_dict(), sort_keys=True) if as_json else _sweep_text(result))
     if result.n_failed:
