@@ -176,7 +176,8 @@ def _network(brain: m.Brain, seed: int, spec: Spec) -> NetworkPlan:
             _projection(p, sizes, brain.resolution, seed, spec) for p in brain.projections
         ),
         volume_transmitters=tuple(
-            VolumeTransmitterPlan(vt.name, vt.source) for vt in brain.volume_transmitters
+            VolumeTransmitterPlan(vt.name, vt.source, deliver_interval=vt.deliver_interval)
+            for vt in brain.volume_transmitters
         ),
     )
 

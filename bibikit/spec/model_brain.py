@@ -78,6 +78,9 @@ class VolumeTransmitter(Node):
 
     name: str
     source: str = Field(description="Population whose spikes are the dopamine signal.")
+    deliver_interval: int = Field(
+        1, ge=1, description="Hand the dopamine to the synapses every this many min-delay "
+        "intervals (NEST's deliver_interval) [1].")
 
 
 SELECTION_PATTERN = r"^\s*[A-Za-z_][\w.-]*\s*(\[[^\]]*\])?\s*$"

@@ -8,7 +8,7 @@ import subprocess
 import sys
 
 from bibikit.runtime import Experiment, compile_spec, describe
-from bibikit.spec import load
+from bibikit.spec import SpecError, load
 from tests.runtime.helpers import SPECS
 
 HEADLINE = SPECS / "self_balancing" / "self_balancing.exc"
@@ -58,3 +58,28 @@ def test_a_reset_in_place_is_a_new_run_of_the_same_plan(tmp_path) -> None:
         assert experiment.loop is loop and loop.world is world and loop.engine is engine
         again = experiment.run()
     assert again.digest == first.digest and again.events == first.events
+
+
+def test_the_spec_sets_the_volume_transmitters_deliver_interval() -> None:
+    """``deliver_interval`` reaches the plan, and changes what the synapses learn (how often
+    dopamine is handed to them changes NEST's event-driven integration)."""
+    yaml_spec = SPECS / "self_balancing" / "self_balancing.yaml"
+    key = "bibi.brain.volume_transmitters.0.deliver_interval"
+    default = compile_spec(load(yaml_spec)).network.volume_transmitters[0]
+    assert default.deliver_interval == 1
+    plan = compile_spec(load(yaml_spec, [f"{key}=20"]))
+    assert plan.network.volume_transmitters[0].deliver_interval == 20
+    try:
+        load(yaml_spec, [f"{key}=0"])
+    except SpecError as error:
+        assert [d.path for d in error.diagnostics] == [
+            "bibi.brain.volume_transmitters[0].deliver_interval"]
+        assert "greater than or equal to 1" in error.diagnostics[0].message
+    else:
+        raise AssertionError("deliver_interval 0 was accepted")
+    weights = []
+    for every in (1, 20):
+        with Experiment(yaml_spec, duration=2.0, overrides=[f"{key}={every}"]) as experiment:
+            experiment.run()
+            weights.append(experiment.loop.engine.weights("pitch_motor"))
+    assert len(weights[0]) == 32 and any(a != b for a, b in zip(*weights, strict=True))
